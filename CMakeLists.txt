@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.25)
+project(asvp VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Highway trajectory planning with Adaptive Spatio-temporal Voxels")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(ASVP_BUILD_TESTS "Build the unit tests" ON)
+option(ASVP_BUILD_APPS "Build the asvp command-line tool" ON)
+option(ASVP_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
+option(ASVP_BUILD_PYTHON "Build the pybind11 module" OFF)
+option(ASVP_WERROR "Treat warnings as errors" OFF)
+option(ASVP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+
+# Warnings for every target of ours.
+add_library(asvp_warnings INTERFACE)
+target_compile_options(asvp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${ASVP_WERROR}>:-Werror>)
+if(ASVP_SANITIZE)
+  target_compile_options(asvp_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(asvp_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ---------------------------------------------------------------- the planner library
+file(GLOB ASVP_SOURCES CONFIGURE_DEPENDS
+  src/params/*.cpp src/road/*.cpp src/voxels/*.cpp src/voxel_graph/*.cpp src/corridor/*.cpp
+  src/bezier/*.cpp src/qp/*.cpp src/planner/*.cpp)
+add_library(asvp ${ASVP_SOURCES})
+add_library(asvp::asvp ALIAS asvp)
+target_include_directories(asvp
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(asvp PUBLIC Eigen3::Eigen PRIVATE PkgConfig::CLP $<BUILD_INTERFACE:asvp_warnings>)
+set_target_properties(asvp PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME asvp)
+
+# ---------------------------------------------------------------- further layers
+foreach(layer data sim eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
+    add_subdirectory(src/${layer})
+  endif()
+endforeach()
+
+if(ASVP_BUILD_APPS)
+  add_subdirectory(apps/asvp)
+endif()
+
+if(ASVP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(ASVP_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+
+if(ASVP_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
+endif()
+
+# ---------------------------------------------------------------- install + package
+install(TARGETS asvp EXPORT asvpTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/asvp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT asvpTargets NAMESPACE asvp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/asvp)
+configure_package_config_file(cmake/asvpConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/asvpConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/asvp)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/asvpConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/asvpConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/asvpConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/asvp)

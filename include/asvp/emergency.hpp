@@ -1,0 +1,39 @@
+#pragma once
+/// @file emergency.hpp
+/// The fallback that is always available: brake in lane within the acceleration and jerk
+/// limits while the lateral speed is brought to zero.
+
+#include <memory>
+
+#include "asvp/frenet.hpp"
+#include "asvp/params.hpp"
+#include "asvp/trajectory.hpp"
+
+namespace asvp {
+
+/// A time-optimal stop of one axis: from (v0, a0) to v = 0, a = 0 with |a| <= a_max (after an
+/// initial |a0| beyond it has come back within jerk) and |jerk| <= j_max, as a piecewise
+/// constant-jerk profile. Returns the phase durations and jerks (at most 4 phases, then rest).
+struct StopProfile {
+  double v0 = 0.0, a0 = 0.0;    ///< Initial speed [m/s] and acceleration [m/s^2].
+  double durations[4] = {0, 0, 0, 0}; ///< [s]
+  double jerks[4] = {0, 0, 0, 0};     ///< [m/s^3]
+  /// Total time until rest [s].
+  [[nodiscard]] double stop_time() const {
+    return durations[0] + durations[1] + durations[2] + durations[3];
+  }
+};
+
+/// The profile bringing speed v0 to 0 (sign-aware: a negative v0 comes up to 0).
+/// @pre a_max > 0, j_max > 0, all finite.
+[[nodiscard]] StopProfile stop_profile(double v0, double a0, double a_max, double j_max);
+
+/// The emergency trajectory from `initial` on `reference`, lasting `horizon` (at least until
+/// standstill on both axes): s by stop_profile with the longitudinal limits, d by
+/// stop_profile of the lateral speed with the lateral limits; represented exactly as a
+/// piecewise quintic Bezier.
+[[nodiscard]] Trajectory emergency_trajectory(const FrenetState& initial,
+                                              std::shared_ptr<const ReferenceLine> reference,
+                                              double horizon, const PlannerParams& params);
+
+}  // namespace asvp

@@ -1,0 +1,122 @@
+#pragma once
+/// @file params.hpp
+/// Every constant of the planner, with its unit and default (method-notes section 1), the
+/// ablation switches of the paper, and validation.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace asvp {
+
+/// Which terms the QP objective holds (the paper's ablations Comp. III and IV).
+enum class ObjectiveMode : int {
+  kFull = 0,     ///< w0..w4 as given: jerk, end position, end velocity, lateral velocity, acceleration.
+  kJerkOnly = 1, ///< Comp. III: w1 = w2 = w3 = w4 = 0.
+  kJerkEnd = 2,  ///< Comp. IV: w3 = w4 = 0 (jerk plus segment-end position and velocity).
+};
+
+/// Where the lateral end-position target alpha_d of each segment lies.
+enum class LateralTarget : int {
+  kVoxelLane = 0, ///< The paper: the centre of the lane of that segment's voxel.
+  kFinalLane = 1, ///< The authors' code: the centre of the sequence's final lane for every segment.
+};
+
+/// The QP backend that solves the two axis QPs.
+enum class QpBackend : int {
+  kActiveSet = 0, ///< Dense Goldfarb-Idnani dual active-set solver on Eigen (default, fast).
+  kClp = 1,       ///< COIN-OR CLP quadratic primal simplex (independent backend and test oracle).
+};
+
+/// How the front agent enters the longitudinal QP.
+enum class FrontAgentMode : int {
+  kSoftTarget = 0,   ///< ASVP: expected end positions / speeds (alpha_s, beta_s) as objective terms.
+  kHardDistance = 1, ///< STV-like: a hard safe-distance upper bound in each voxel, no soft targets.
+};
+
+/// A parameter that failed validation: the field's name and why.
+struct ParamError {
+  std::string field;   ///< Name of the offending member, e.g. "v_max".
+  std::string message; ///< Human-readable reason including the value.
+};
+
+/// All quantities of the planner. Defaults are the values of method-notes section 1.
+/// SI units throughout; s is longitudinal, d lateral (positive to the left).
+struct PlannerParams {
+  // --- time layers
+  /// Time knots tau_0 = 0 < tau_1 < ... < tau_n = horizon [s]; n layers of non-decreasing length.
+  std::vector<double> time_knots{0.0, 0.4, 0.9, 1.5, 2.2, 3.0, 4.0, 5.0};
+  /// Comp. II: replace time_knots by n equal layers over the same horizon (n and horizon kept).
+  bool uniform_layers = false;
+
+  // --- kinematic limits (s = longitudinal, d = lateral, both in the Frenet frame)
+  double v_min = 0.0;   ///< Lowest longitudinal speed [m/s].
+  double v_max = 20.0;  ///< Highest longitudinal speed [m/s].
+  double a_s_max = 2.0; ///< Longitudinal acceleration and deceleration limit [m/s^2].
+  double j_s_max = 2.0; ///< Longitudinal jerk limit [m/s^3].
+  double v_d_max = 2.0; ///< Lateral speed limit [m/s].
+  double a_d_max = 2.0; ///< Lateral acceleration limit [m/s^2].
+  double j_d_max = 2.0; ///< Lateral jerk limit [m/s^3].
+  double curvature_max = 0.16; ///< Curvature limit checked in verification [1/m].
+  /// Curvature is only checked where the planned speed is at least this [m/s]: at standstill a
+  /// lateral creep has unbounded curvature that no controller would follow.
+  double curvature_check_min_speed = 1.0;
+
+  // --- safety targets
+  double response_time = 1.0; ///< T_res: response time kept to the front agent [s].
+  double w_front = 0.5;       ///< w_f: weight of the front target in the alpha_s blend [-].
+  double w_rear = 0.5;        ///< w_r: weight of the rear target in the alpha_s blend [-].
+  /// Extra longitudinal clearance added to every agent occupancy [m] (0 = the paper).
+  double safety_buffer = 0.0;
+
+  // --- objective
+  double w_jerk = 0.1;     ///< w0: integral of squared jerk, both axes [weight on m^2/s^5].
+  double w_end_pos = 10.0; ///< w1: squared distance of each segment end to alpha [weight on m^2].
+  double w_end_vel = 10.0; ///< w2: squared difference of each segment-end speed to beta [weight on m^2/s^2].
+  double w_lat_vel = 1.0;  ///< w3: integral of squared lateral speed [weight on m^2/s].
+  double w_lon_acc = 1.0;  ///< w4: integral of squared longitudinal acceleration [weight on m^2/s^3].
+  double hessian_regularizer = 1e-6; ///< Added to the Hessian diagonal [-].
+  ObjectiveMode objective = ObjectiveMode::kFull; ///< Comp. III / IV switch.
+  LateralTarget lateral_target = LateralTarget::kVoxelLane; ///< Rule for alpha_d.
+  FrontAgentMode front_agent = FrontAgentMode::kSoftTarget; ///< Soft targets (ASVP) or hard bound (STV).
+
+  // --- voxel graph
+  double lane_change_cost_cutoff = 0.6; ///< Edges into an L/R voxel costing more are rejected [-].
+  /// Added to the cost of a lane-change sequence when behaviours are compared [-] (0 = the paper).
+  double lane_change_penalty = 0.0;
+  /// Cost counted for every layer a sequence lacks against the full horizon when behaviours
+  /// are compared (a missing layer counts as fully blocked) [-].
+  double missing_layer_cost = 1.0;
+  /// Use the lateral reachability of the ego for the C voxels (false = STV: lane corridor only).
+  bool lateral_reachability = true;
+
+  // --- tail removal
+  bool tail_removal = true; ///< Comp. I switch: false = the voxel number is fixed, no retries.
+  /// Shortest sequence kept by tail removal [layers]; a lane change also keeps its switch.
+  int min_layers = 2;
+
+  // --- perception and geometry
+  double agent_range = 100.0;  ///< Agents farther than this from the ego (in s) are ignored [m].
+  double ego_length = 4.88;    ///< Ego footprint length [m].
+  double ego_width = 1.90;     ///< Ego footprint width [m].
+  double wheelbase = 2.85;     ///< Ego wheelbase [m] (for steering = atan(wheelbase * curvature)).
+  double front_overhang = 0.93; ///< Front bumper ahead of the front axle [m].
+  double rear_overhang = 1.10;  ///< Rear bumper behind the rear axle [m].
+  /// An agent occupies every lane its footprint overlaps laterally by more than this [m].
+  double lane_overlap_min = 0.3;
+
+  // --- numerics
+  QpBackend qp_backend = QpBackend::kActiveSet; ///< Which solver solves the axis QPs.
+  double verification_tolerance = 1e-6; ///< Allowed constraint violation in verification [SI].
+  double verification_dt = 0.05;        ///< Sampling step of the collision and curvature check [s].
+
+  /// The time knots actually used: time_knots, or their uniform version when uniform_layers.
+  [[nodiscard]] std::vector<double> effective_knots() const;
+  /// Objective weights after the objective-mode switch: {w0, w1, w2, w3, w4}.
+  [[nodiscard]] std::vector<double> effective_weights() const;
+  /// First field that is not usable (non-finite, non-positive where it must be positive,
+  /// knots not increasing, ...), or nullopt when every field is valid.
+  [[nodiscard]] std::optional<ParamError> validate() const;
+};
+
+}  // namespace asvp

@@ -1,0 +1,41 @@
+#pragma once
+/// @file road.hpp
+/// The road model: lanes as centre-line polylines with widths and left / right neighbours.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asvp/geometry.hpp"
+
+namespace asvp {
+
+/// One lane: a centre line driven in the direction of its points, and its width.
+struct Lane {
+  int id = 0;                 ///< User's identifier (kept in diagnostics; indices are used inside).
+  std::vector<Vec2> centre;   ///< Centre-line polyline, at least two distinct points [m].
+  std::vector<double> width;  ///< Lane width at each centre point, or one value for all [m].
+  int left = -1;              ///< Index in Road::lanes of the left neighbour, -1 if none.
+  int right = -1;             ///< Index in Road::lanes of the right neighbour, -1 if none.
+
+  /// Width at centre-line point i (the single value when only one is given) [m].
+  [[nodiscard]] double width_at(std::size_t i) const;
+};
+
+/// A set of lanes. Lane indices (positions in `lanes`) are what inputs and results refer to.
+struct Road {
+  std::vector<Lane> lanes; ///< All lanes; neighbours refer to indices in this vector.
+
+  /// A straight road along +x: lane 0 is the rightmost with its centre on y = 0, lane k has its
+  /// centre on y = k * lane_width; from x = x_begin to x = x_end.
+  /// @pre lane_count >= 1, lane_width > 0, x_end > x_begin.
+  [[nodiscard]] static Road straight(int lane_count, double lane_width, double x_begin = -500.0,
+                                     double x_end = 5000.0);
+
+  /// First problem found (lane index and what is wrong), or nullopt when usable: at least one
+  /// lane; every lane with >= 2 finite points, no zero-length segment, positive finite widths,
+  /// neighbour indices in range and mutual.
+  [[nodiscard]] std::optional<std::string> validate() const;
+};
+
+}  // namespace asvp

@@ -1,0 +1,57 @@
+#pragma once
+/// @file scene.hpp
+/// The planning problem in the Frenet frame of the ego lane: what every stage after the
+/// conversion works on. Built by the planner from a PlanningInput (see planner.hpp); tests and
+/// tools may also build one directly.
+
+#include <array>
+#include <vector>
+
+#include "asvp/frenet.hpp"
+#include "asvp/interval.hpp"
+
+namespace asvp {
+
+/// The three lanes the method looks at, relative to the ego lane.
+enum class LaneTag : int {
+  kRight = 0,   ///< R: the right neighbour of the ego lane.
+  kCurrent = 1, ///< C: the ego lane.
+  kLeft = 2,    ///< L: the left neighbour of the ego lane.
+};
+
+/// Short name "R", "C" or "L".
+[[nodiscard]] const char* to_string(LaneTag lane);
+
+/// One of the three lanes, as lateral bands in the ego lane's Frenet frame.
+struct LaneBand {
+  bool exists = false;  ///< False when the road has no such neighbour.
+  int lane_index = -1;  ///< Index in Road::lanes, -1 when it does not exist.
+  double centre = 0.0;  ///< d of the lane centre [m].
+  Interval d;           ///< Lateral extent of the lane (its two boundaries) [m].
+};
+
+/// An agent in the Frenet frame, predicted at constant speed along the reference line.
+struct FrenetAgent {
+  int id = 0;           ///< Caller's id.
+  int input_index = 0;  ///< Index in PlanningInput::agents.
+  double s = 0.0;       ///< Centre arc length at t = 0 [m].
+  double d = 0.0;       ///< Centre lateral offset [m].
+  double speed = 0.0;   ///< Speed along s, constant in prediction [m/s].
+  double length = 5.0;  ///< [m]
+  double width = 2.0;   ///< [m]
+  std::array<bool, 3> in_lane{false, false, false}; ///< Occupies R / C / L (indexed by LaneTag).
+
+  /// Centre position at time t under constant-velocity prediction [m].
+  [[nodiscard]] double s_at(double t) const { return s + speed * t; }
+};
+
+/// Everything the voxel stages need, in one value.
+struct Scene {
+  FrenetState ego;                 ///< Ego centre state on the ego lane's reference line.
+  double ego_length = 4.88;        ///< [m]
+  double ego_width = 1.90;         ///< [m]
+  std::array<LaneBand, 3> lanes;   ///< R, C, L (indexed by LaneTag).
+  std::vector<FrenetAgent> agents; ///< Agents in range, in input order.
+};
+
+}  // namespace asvp

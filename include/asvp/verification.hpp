@@ -1,0 +1,39 @@
+#pragma once
+/// @file verification.hpp
+/// Checks a solved trajectory before it may be returned (method-notes 7).
+
+#include <string>
+#include <vector>
+
+#include "asvp/corridor.hpp"
+#include "asvp/params.hpp"
+#include "asvp/scene.hpp"
+#include "asvp/trajectory.hpp"
+#include "asvp/trajectory_qp.hpp"
+
+namespace asvp {
+
+/// What verification found.
+struct VerificationReport {
+  bool ok = false;          ///< True when every check passed.
+  std::string reason;       ///< First failed check, empty when ok.
+  double worst_violation = 0.0; ///< Largest constraint violation seen [SI units of the check].
+};
+
+/// Every position / velocity / acceleration / jerk control point inside its corridor box and
+/// limits within tolerance, C2 at every joint, the initial state matched, curvature within the
+/// limit where the speed is at least curvature_check_min_speed, and no overlap of the ego
+/// footprint (oriented along the trajectory) with any agent's constant-velocity-predicted
+/// footprint, sampled every verification_dt.
+[[nodiscard]] VerificationReport verify_trajectory(
+    const Trajectory& trajectory, const Corridor& corridor, const FrenetState& initial,
+    const std::vector<SegmentLimits>& s_limits, const std::vector<SegmentLimits>& d_limits,
+    const Scene& scene, const PlannerParams& params);
+
+/// The first time at which the ego footprint along the trajectory overlaps an agent's
+/// predicted footprint (Frenet boxes), sampled every dt up to the trajectory's end; negative
+/// when there is none. `agent` receives the index in scene.agents.
+[[nodiscard]] double first_collision_time(const Trajectory& trajectory, const Scene& scene,
+                                          double dt, int* agent = nullptr);
+
+}  // namespace asvp

@@ -1,0 +1,76 @@
+#pragma once
+/// @file voxels.hpp
+/// Spatio-temporal voxels per lane over the multi-resolution time layers (paper III-B,
+/// method-notes 2).
+
+#include <vector>
+
+#include "asvp/interval.hpp"
+#include "asvp/params.hpp"
+#include "asvp/scene.hpp"
+
+namespace asvp {
+
+/// A box in (s, d, t): the ego centre may be anywhere in it during [lt, ut].
+struct Voxel {
+  LaneTag lane = LaneTag::kCurrent; ///< The lane this voxel belongs to.
+  int layer = 0;                    ///< Time layer index i.
+  int index = 0;                    ///< Position within VoxelLayer::voxels.
+  double lt = 0.0;                  ///< Start of the layer [s].
+  double ut = 0.0;                  ///< End of the layer [s].
+  Interval s;                       ///< Free range of the ego centre on s [m].
+  Interval d;                       ///< Lateral bounds of the ego centre [m].
+  int front_agent = -1; ///< Index in Scene::agents of the agent bounding s from above, -1 = reach.
+  int rear_agent = -1;  ///< Index in Scene::agents of the agent bounding s from below, -1 = reach.
+};
+
+/// The open interval of ego-centre positions that would overlap one agent during a layer.
+struct Occupancy {
+  int agent = -1; ///< Index in Scene::agents.
+  Interval s;     ///< Blocked ego-centre positions [m].
+};
+
+/// The voxels of one time layer, all lanes, sorted by lane (R, C, L) then by s.
+struct VoxelLayer {
+  int layer = 0;               ///< i
+  double lt = 0.0;             ///< [s]
+  double ut = 0.0;             ///< [s]
+  Interval reach;              ///< Longitudinal reach of the layer [m].
+  std::vector<Voxel> voxels;   ///< Every free range of every existing lane.
+};
+
+/// All voxels of a planning cycle.
+struct VoxelSet {
+  std::vector<VoxelLayer> layers; ///< One per time layer, in time order.
+};
+
+/// Occupancy of one agent during [lt, ut] (method-notes 2): the ego-centre positions between
+/// (agent rear at lt) - (ego front half) and (agent front at ut) + (ego rear half), widened by
+/// `buffer` on both sides.
+[[nodiscard]] Occupancy agent_occupancy(const FrenetAgent& agent, int agent_index, double lt,
+                                        double ut, double ego_length, double buffer);
+
+/// A free range with the agents that bound it (-1 = the reach bound).
+struct FreeRange {
+  Interval s;           ///< [m]
+  int front_agent = -1; ///< Agent whose occupancy ends the range above.
+  int rear_agent = -1;  ///< Agent whose occupancy ends the range below.
+};
+
+/// `reach` minus the union of the occupancies, as disjoint ranges in increasing s. Ranges of
+/// zero length are dropped. No widening (method-notes 2).
+[[nodiscard]] std::vector<FreeRange> free_ranges(const Interval& reach,
+                                                 std::vector<Occupancy> occupancies);
+
+/// The lateral bounds of a C voxel of layer [lt, ut]: the lane corridor (the C band shrunk by
+/// half the ego width), or, where that is not reachable from (d0, d0_dot) at lt or at ut, the
+/// reachable band; layer 0 always takes the reachable band (method-notes 2).
+[[nodiscard]] Interval current_lane_bounds(const Scene& scene, int layer, double lt, double ut,
+                                           const PlannerParams& params);
+
+/// Voxels of every lane and layer for the scene. `knots` are the layer boundaries.
+/// In the ego lane, agents behind the ego centre are left out (they follow the ego).
+[[nodiscard]] VoxelSet generate_voxels(const Scene& scene, const std::vector<double>& knots,
+                                       const PlannerParams& params);
+
+}  // namespace asvp

@@ -1,0 +1,41 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where the shared recorded data lives (tests that need it skip with a message when absent).
+get_filename_component(ASVP_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+function(asvp_add_test_suite name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main asvp_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PRIVATE
+    ASVP_SHARED_DATA_DIR="${ASVP_SHARED_DATA_DIR}"
+    ASVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ASVP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+file(GLOB CORE_TEST_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+asvp_add_test_suite(asvp_core_tests SOURCES ${CORE_TEST_SOURCES} LIBS asvp::asvp)
+
+if(TARGET asvp_data)
+  file(GLOB DATA_TEST_SOURCES CONFIGURE_DEPENDS data/*.cpp)
+  asvp_add_test_suite(asvp_data_tests SOURCES ${DATA_TEST_SOURCES} LIBS asvp_data)
+endif()
+if(TARGET asvp_sim)
+  file(GLOB SIM_TEST_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
+  asvp_add_test_suite(asvp_sim_tests SOURCES ${SIM_TEST_SOURCES} LIBS asvp_sim)
+endif()
+if(TARGET asvp_eval)
+  file(GLOB EVAL_TEST_SOURCES CONFIGURE_DEPENDS eval/*.cpp)
+  asvp_add_test_suite(asvp_eval_tests SOURCES ${EVAL_TEST_SOURCES} LIBS asvp_eval)
+endif()
+
+# Command-line and example checks live next to the tools (see apps/ and examples/).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND TARGET asvp_cli)
+  add_subdirectory(cli)
+endif()
