@@ -34,15 +34,20 @@ public:
   /// @pre knots strictly increasing, control_points.size() == 6 * (knots.size() - 1).
   PiecewiseBezier(std::vector<double> knots, std::vector<double> control_points);
 
-  [[nodiscard]] int segment_count() const { return static_cast<int>(knots_.size()) - 1; }
+  /// Number of segments; 0 for the empty curve (default-constructed, or constructed from
+  /// arguments outside the precondition).
+  [[nodiscard]] int segment_count() const {
+    return knots_.size() < 2 ? 0 : static_cast<int>(knots_.size()) - 1;
+  }
   [[nodiscard]] double start_time() const { return knots_.empty() ? 0.0 : knots_.front(); } ///< [s]
   [[nodiscard]] double end_time() const { return knots_.empty() ? 0.0 : knots_.back(); }    ///< [s]
   [[nodiscard]] const std::vector<double>& knots() const { return knots_; }
   [[nodiscard]] const std::vector<double>& control_points() const { return ctrl_; }
-  /// Segment containing t (the last one for t >= end_time(), the first for t < start_time()).
+  /// Segment containing t (the last one for t >= end_time(), the first for t < start_time());
+  /// -1 for the empty curve.
   [[nodiscard]] int segment_at(double t) const;
-  /// The order-th time derivative at t (order 0..5). Outside the domain the end segments'
-  /// polynomials are extrapolated.
+  /// The order-th time derivative at t (order 0..5; 0 for order > 5, NaN for order < 0, 0 on
+  /// the empty curve). Outside the domain the end segments' polynomials are extrapolated.
   [[nodiscard]] double evaluate(double t, int order = 0) const;
   /// The control points of the order-th derivative of segment i (6 - order values).
   [[nodiscard]] Eigen::VectorXd derivative_control_points(int segment, int order) const;

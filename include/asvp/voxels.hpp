@@ -20,8 +20,8 @@ struct Voxel {
   double ut = 0.0;                  ///< End of the layer [s].
   Interval s;                       ///< Free range of the ego centre on s [m].
   Interval d;                       ///< Lateral bounds of the ego centre [m].
-  int front_agent = -1; ///< Index in Scene::agents of the agent bounding s from above, -1 = reach.
-  int rear_agent = -1;  ///< Index in Scene::agents of the agent bounding s from below, -1 = reach.
+  int front_agent = -1; ///< Index in Scene::agents of the nearest agent ahead (FreeRange), -1 none.
+  int rear_agent = -1;  ///< Index in Scene::agents of the nearest agent behind (FreeRange), -1 none.
 };
 
 /// The open interval of ego-centre positions that would overlap one agent during a layer.
@@ -50,15 +50,22 @@ struct VoxelSet {
 [[nodiscard]] Occupancy agent_occupancy(const FrenetAgent& agent, int agent_index, double lt,
                                         double ut, double ego_length, double buffer);
 
-/// A free range with the agents that bound it (-1 = the reach bound).
+/// A free range with the agents next to it.
 struct FreeRange {
   Interval s;           ///< [m]
-  int front_agent = -1; ///< Agent whose occupancy ends the range above.
-  int rear_agent = -1;  ///< Agent whose occupancy ends the range below.
+  /// The agent of the nearest occupancy at or above the range's upper end, -1 if none. When
+  /// the reach ends the range, this is the nearest agent beyond the reach.
+  int front_agent = -1;
+  /// The agent of the nearest occupancy at or below the range's lower end, -1 if none.
+  int rear_agent = -1;
 };
 
 /// `reach` minus the union of the occupancies, as disjoint ranges in increasing s. Ranges of
 /// zero length are dropped. No widening (method-notes 2).
+/// @note The front agent of the top range is the nearest agent ahead even when the reach, not
+/// its occupancy, ends the range: a leader just beyond the reach of the first layers would
+/// otherwise switch the QP targets between "full speed" and "follow" from one layer to the
+/// next, and the closed loop oscillates (docs/pipeline.md).
 [[nodiscard]] std::vector<FreeRange> free_ranges(const Interval& reach,
                                                  std::vector<Occupancy> occupancies);
 

@@ -1,0 +1,275 @@
+#pragma once
+/// @file closed_loop.hpp
+/// The closed-loop experiment: the planner drives the ego of the highway simulator
+/// (asvp/sim/simulator.hpp) for minutes, over many seeds; per-run and aggregated metrics,
+/// logs and plots. The paper's run: 4 lanes, 50 vehicles, density 0.5, limit 20 m/s, 5 Hz, 8 min.
+///
+///   asvp::eval::ClosedLoopConfig config;                 // the paper's scenario
+///   auto runs = asvp::eval::run_many(config, 0, 4, 0);   // seeds 0..3, all cores
+///   asvp::eval::write_outputs("out", config, runs);      // summary.json, CSV, logs, SVG
+///
+/// Definitions (also written into summary.json under "definitions"):
+///  - planning failure: a cycle whose status is not kSuccess (fallbacks are such cycles and
+///    are also counted separately: a fallback cycle returned the emergency trajectory);
+///  - front vehicle: the nearest vehicle ahead (centre x larger) whose footprint overlaps the
+///    ego's laterally (|dy| < (w_ego + w_other) / 2), from the simulator's ground truth;
+///    gap = bumper to bumper along x;
+///  - following: a front vehicle with gap / max(v_ego, 1 m/s) < follow_headway (3 s);
+///  - response time: response_time() below against the front vehicle, ego and front braking
+///    at PlannerParams::a_s_max; risk = share of steps with a response time < 1 s;
+///  - lane change: the ego centre settles within 1 m of another lane's centre line;
+///  - driven ego kinematics on the road axes (x = longitudinal, y = lateral): speeds from the
+///    state, accelerations and jerks as differences over one simulation step;
+///  - constraint violation: a step where a driven quantity exceeds its PlannerParams limit
+///    by more than violation_tolerance.
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "asvp/params.hpp"
+#include "asvp/sim/simulator.hpp"
+
+namespace asvp::eval {
+
+// ------------------------------------------------------------------ methods
+
+/// Names accepted by method_params(), in display order.
+[[nodiscard]] std::vector<std::string> method_names();
+/// The planner parameters of a named method ("asvp" = default PlannerParams), nullopt for an
+/// unknown name. The hook where presets (ablations, STV-like) plug in.
+[[nodiscard]] std::optional<PlannerParams> method_params(std::string_view name);
+
+// ------------------------------------------------------------------ configuration
+
+/// How the plan drives the simulated ego.
+enum class Tracking : int {
+  kFeedForward = 0, ///< Acceleration and atan(wheelbase * curvature) of the plan at t = 0.2 s,
+                    ///< held over the planning period (the paper).
+  kPerfect = 1,     ///< The ego is placed on the plan's states at the simulation steps.
+};
+[[nodiscard]] const char* to_string(Tracking tracking);  ///< "feedforward" / "perfect"
+[[nodiscard]] std::optional<Tracking> parse_tracking(std::string_view name);
+
+/// One closed-loop experiment.
+struct ClosedLoopConfig {
+  sim::SimConfig sim;            ///< The scenario (duration and seed are set per run).
+  double minutes = 8.0;          ///< Simulated time per run [min].
+  std::string method = "asvp";   ///< See method_params().
+  Tracking tracking = Tracking::kFeedForward; ///< See Tracking.
+  double feedforward_time = 0.2; ///< Where feed-forward reads the plan [s].
+  /// Simulate the ego with the planner's footprint and wheelbase (PlannerParams ego_length,
+  /// ego_width, wheelbase, rear_overhang); false = SimConfig's ego (highway-env: 5 x 2 m).
+  bool ego_from_planner = true;
+  /// Set PlannerParams::v_max to the road's speed limit (the ego's limit is the road's).
+  bool speed_limit_to_planner = true;
+  double follow_headway = 3.0;      ///< Following: time headway below this [s].
+  double risk_response_time = 1.0;  ///< Risk: response time below this [s].
+  double violation_tolerance = 1e-3; ///< Slack on the limits of the driven ego [SI].
+  double settle_band = 1.0;         ///< Lane change counted within this of a lane centre [m].
+  bool episode_log = true;          ///< Write the per-step / per-cycle episode log.
+
+  /// The planner parameters this configuration runs with (method + overrides above);
+  /// nullopt for an unknown method.
+  [[nodiscard]] std::optional<PlannerParams> planner_params() const;
+  /// The simulator configuration of the run with this seed (duration, ego from the planner).
+  [[nodiscard]] sim::SimConfig sim_config(std::uint64_t seed) const;
+};
+
+// ------------------------------------------------------------------ metrics helpers
+
+/// The response time: the largest delay T >= 0 such that the ego (speed v_ego), driving on
+/// for T and then braking at a_ego, never closes the bumper gap `gap` to a front vehicle
+/// (speed v_front) that brakes at a_front from now on; neither reverses. +inf when the ego
+/// stands; 0 when even braking now does not avoid contact (or gap <= 0).
+/// With a_ego == a_front it equals (gap + v_front^2 / (2 a_front) - v_ego^2 / (2 a_ego)) / v_ego.
+/// @pre a_ego > 0, a_front > 0.
+[[nodiscard]] double response_time(double gap, double v_ego, double v_front, double a_ego,
+                                   double a_front);
+
+/// Order statistics of a sample.
+struct Quantiles {
+  int count = 0;       ///< Sample size.
+  double mean = 0.0;   ///< 0 when empty.
+  double median = 0.0; ///< Mean of the two middle values for an even count.
+  double p99 = 0.0;    ///< Nearest rank: the ceil(0.99 n)-th smallest value.
+  double max = 0.0;    ///< Largest value.
+};
+[[nodiscard]] Quantiles quantiles(std::vector<double> values);
+
+/// RMS and largest absolute value.
+struct Magnitude {
+  double rms = 0.0;     ///< sqrt(mean(x^2)).
+  double max_abs = 0.0; ///< max |x|.
+};
+[[nodiscard]] Magnitude magnitude(const std::vector<double>& values);
+
+// ------------------------------------------------------------------ the controller interface
+
+/// A box of the corridor or of the voxel sequence, in the ego lane's Frenet frame.
+struct LogBox {
+  std::string lane;  ///< "R", "C" or "L".
+  int layer = 0;     ///< Time layer.
+  double lt = 0.0, ut = 0.0; ///< [s]
+  double s_lo = 0.0, s_hi = 0.0, d_lo = 0.0, d_hi = 0.0; ///< [m]
+};
+
+/// What one planning cycle did (one row of the cycle CSV; detail for the episode log).
+struct CycleRecord {
+  long step = 0;           ///< Simulation step of the planning instant.
+  double time = 0.0;       ///< [s]
+  double ego_x = 0.0, ego_y = 0.0, ego_heading = 0.0; ///< Ego pose at the instant (runner).
+  double ego_speed = 0.0, ego_accel = 0.0;            ///< [m/s], [m/s^2] (runner).
+  int status = 0;          ///< Numeric asvp::Status.
+  std::string status_name; ///< to_string(Status).
+  bool fallback = false;   ///< Emergency trajectory.
+  std::string behavior = "keep"; ///< Chosen behaviour.
+  int target_lane = -1;    ///< Lane the plan ends in.
+  int ego_lane = -1;       ///< Lane of the ego (reference line) this cycle.
+  double total_us = 0.0;   ///< PlanResult::timing.total_us [us].
+  int qps = 0;             ///< QP solves.
+  std::string message;     ///< PlanResult::message.
+  // --- detail (filled when the controller is asked for it)
+  double ref_x0 = 0.0, ref_y0 = 0.0, ref_heading = 0.0; ///< Reference line start (s = 0, d = 0).
+  /// Trajectory samples every 0.2 s: t, x, y, speed, s, d.
+  std::vector<std::array<double, 6>> trajectory;
+  std::vector<LogBox> corridor; ///< Corridor segments of the chosen behaviour.
+  std::vector<LogBox> voxels;   ///< Voxels of its sequence.
+};
+
+/// Drives the ego and reports what it did. The planner implementation is PlannerController;
+/// tests plug in simpler ones.
+class CycleController {
+public:
+  virtual ~CycleController() = default;
+  /// The command for the coming planning period; fills `record` (detail only if `detail`).
+  [[nodiscard]] virtual sim::EgoCommand plan(const sim::SimSnapshot& snapshot, CycleRecord& record,
+                                             bool detail) = 0;
+};
+
+/// The planner as a CycleController: converts the snapshot to a PlanningInput (straight road
+/// of the simulator's lanes, agents as perceived, ego lane = nearest, no desired lane), plans,
+/// and drives by `tracking`. Without a trajectory (invalid input) it brakes at a_s_max.
+class PlannerController final : public CycleController {
+public:
+  PlannerController(PlannerParams params, const ClosedLoopConfig& config);
+  ~PlannerController() override;
+  [[nodiscard]] sim::EgoCommand plan(const sim::SimSnapshot& snapshot, CycleRecord& record,
+                                     bool detail) override;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// ------------------------------------------------------------------ runs
+
+/// A collision of the ego.
+struct CollisionRecord {
+  double time = 0.0;     ///< [s]
+  int other = 0;         ///< Id of the other vehicle.
+  double ego_x = 0.0, ego_y = 0.0, ego_speed = 0.0; ///< Ego state then.
+};
+
+/// Steps (and worst excess) where a driven quantity broke its limit.
+struct Violation {
+  int steps = 0;           ///< Number of steps.
+  double max_excess = 0.0; ///< Largest amount beyond the limit [SI].
+};
+
+/// Everything measured in one run.
+struct RunMetrics {
+  std::uint64_t seed = 0;       ///< Simulator seed.
+  double simulated_s = 0.0;     ///< Simulated time (< duration when stopped by a collision) [s].
+  bool completed = false;       ///< Reached the full duration.
+  std::vector<CollisionRecord> collisions; ///< Ego collisions.
+  int other_collisions = 0;     ///< Collisions among other vehicles.
+  int cycles = 0;               ///< Planning cycles.
+  int planning_failures = 0;    ///< Cycles with status != kSuccess.
+  int fallbacks = 0;            ///< Cycles that returned the emergency trajectory.
+  std::map<std::string, int> statuses; ///< Cycles per status name.
+  double distance = 0.0;        ///< Ego x travelled [m].
+  double mean_speed = 0.0;      ///< distance / simulated time [m/s].
+  int lane_changes = 0;         ///< Completed (settled) lane changes.
+  int lane_change_starts = 0;   ///< Cycles whose behaviour turned from keep to left/right.
+  int aborted_lane_changes = 0; ///< Lane-change runs that ended back in keep in the same lane.
+  int behavior_flips = 0;       ///< Consecutive cycles left -> right or right -> left.
+  double following_s = 0.0;     ///< Time following [s].
+  double min_response_time = 0.0; ///< Smallest response time (+inf: never a front vehicle) [s].
+  double risk = 0.0;            ///< Share of steps with response time < risk_response_time.
+  Magnitude a_lon, a_lat, j_lon, j_lat; ///< Driven ego [m/s^2], [m/s^3].
+  double max_v_lat = 0.0;       ///< Largest |lateral speed| [m/s].
+  std::map<std::string, Violation> violations; ///< Keyed v_lon, v_lat, a_lon, a_lat, j_lon, j_lat.
+  Quantiles cycle_time_us;      ///< Planning time per cycle [us].
+};
+
+/// A run's metrics with its series (for plots and logs).
+struct RunOutput {
+  RunMetrics metrics;
+  std::vector<CycleRecord> cycles;  ///< One per planning cycle (no detail).
+  std::vector<double> time;         ///< Per step, from step 0 [s].
+  std::vector<double> v_lon;        ///< Ego longitudinal speed per step [m/s].
+  std::vector<double> v_lat;        ///< Ego lateral speed per step [m/s].
+  std::vector<char> following;      ///< Per step: 1 while following.
+  std::vector<double> cycle_times_us; ///< Per cycle [us].
+};
+
+/// One run with the given controller. When `episode` is set, the episode log is written to it
+/// as JSON lines (a header, then per step every vehicle's pose, per cycle the trajectory,
+/// corridor and voxels; no timings, so a seeded run writes the same bytes every time).
+/// `progress` (if set) is incremented once per simulated step.
+/// @throws std::invalid_argument for an unknown method or invalid scenario.
+[[nodiscard]] RunOutput run_closed_loop(const ClosedLoopConfig& config, std::uint64_t seed,
+                                        CycleController& controller, std::ostream* episode = nullptr,
+                                        std::atomic<long>* progress = nullptr);
+
+/// The same on a simulator the caller built (e.g. a scripted scene); config.sim and
+/// config.minutes are not used (the simulator's own configuration counts), the seed reported
+/// is sim.config().seed.
+[[nodiscard]] RunOutput run_closed_loop(const ClosedLoopConfig& config, sim::Simulator& sim,
+                                        CycleController& controller, std::ostream* episode = nullptr,
+                                        std::atomic<long>* progress = nullptr);
+
+/// Creates the controller of a run (one per run; they run on different threads).
+using ControllerFactory = std::function<std::unique_ptr<CycleController>(std::uint64_t seed)>;
+
+/// Runs seeds first_seed .. first_seed + runs - 1 on `threads` threads (0 = all cores), one
+/// planner each. Results are in seed order and do not depend on the thread count (timings
+/// aside). With `episode_dir` set and config.episode_log, writes episode_seed<N>.jsonl there.
+/// A default factory builds PlannerController with config.planner_params().
+[[nodiscard]] std::vector<RunOutput> run_many(const ClosedLoopConfig& config, std::uint64_t first_seed,
+                                              int runs, int threads,
+                                              const ControllerFactory& factory = {},
+                                              const std::string& episode_dir = {},
+                                              std::atomic<long>* progress = nullptr);
+
+// ------------------------------------------------------------------ outputs
+
+/// summary.json as a string: configuration, definitions, per-run metrics and the aggregate
+/// (runs, collisions, planning_failures, fallbacks, mean_speed, lane_changes, minutes,
+/// cycle_time_us {median, p99, max}, ...). `with_timings` = false leaves planning times out
+/// (for comparisons that must not depend on the machine).
+[[nodiscard]] std::string summary_json(const ClosedLoopConfig& config,
+                                       const std::vector<RunOutput>& runs, bool with_timings = true);
+/// The cycle CSV of one run: time, ego state, lane, behaviour, status, fallback, planning time.
+[[nodiscard]] std::string cycles_csv(const RunOutput& run);
+/// SVG: ego longitudinal and lateral speed over the run with the limits (following shaded).
+[[nodiscard]] std::string speed_profile_svg(const RunOutput& run, const PlannerParams& params);
+/// SVG: distribution of the ego's longitudinal speed over all steps of all runs.
+[[nodiscard]] std::string speed_distribution_svg(const std::vector<RunOutput>& runs,
+                                                 const PlannerParams& params);
+/// Writes summary.json, cycles_seed<N>.csv, speed_profile_seed<N>.svg and
+/// speed_distribution.svg into `dir` (created). Returns the files written.
+/// @throws std::runtime_error when a file cannot be written.
+std::vector<std::string> write_outputs(const std::string& dir, const ClosedLoopConfig& config,
+                                       const std::vector<RunOutput>& runs);
+
+}  // namespace asvp::eval

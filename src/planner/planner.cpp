@@ -1,0 +1,460 @@
+#include "asvp/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "asvp/emergency.hpp"
+#include "asvp/geometry.hpp"
+#include "asvp/trajectory_qp.hpp"
+#include "asvp/verification.hpp"
+
+namespace asvp {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double micros_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+std::string number(double v) {
+  std::ostringstream out;
+  out.precision(10);
+  out << v;
+  return out.str();
+}
+
+// Width of a lane near centre-line arc length s (nearest vertex's value).
+double lane_width_near(const Lane& lane, const ReferenceLine& line, double s) {
+  if (lane.width.size() <= 1) return lane.width_at(0);
+  const auto& arc = line.arc_lengths();
+  const auto it = std::lower_bound(arc.begin(), arc.end(), s);
+  std::size_t i = static_cast<std::size_t>(it - arc.begin());
+  if (i >= arc.size()) i = arc.size() - 1;
+  if (i > 0 && std::abs(arc[i - 1] - s) < std::abs(arc[i] - s)) --i;
+  return lane.width_at(i);
+}
+
+// Lateral half extent of a footprint of given size at heading `rel` to the reference line.
+double lateral_half_extent(double length, double width, double rel) {
+  return 0.5 * length * std::abs(std::sin(rel)) + 0.5 * width * std::abs(std::cos(rel));
+}
+
+}  // namespace
+
+SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) {
+  SceneBuild out;
+  auto fail = [&out](Status status, std::string message) {
+    out.status = status;
+    out.message = std::move(message);
+    return out;
+  };
+  if (auto road_error = input.road.validate()) return fail(Status::kInvalidRoad, *road_error);
+  const auto& lanes = input.road.lanes;
+  const int lane_count = static_cast<int>(lanes.size());
+  const EgoState& ego = input.ego;
+
+  // --- the ego lane and the ego's Frenet state
+  if (ego.lane < -1 || ego.lane >= lane_count) {
+    return fail(Status::kInvalidEgo, "ego.lane = " + std::to_string(ego.lane) + ": no such lane (road has " +
+                                         std::to_string(lane_count) + ")");
+  }
+  FrenetState ego_frenet;
+  int ego_lane = ego.lane;
+  if (ego.frenet) {
+    const FrenetState& f = *ego.frenet;
+    const double values[6] = {f.s, f.s_dot, f.s_ddot, f.d, f.d_dot, f.d_ddot};
+    const char* names[6] = {"s", "s_dot", "s_ddot", "d", "d_dot", "d_ddot"};
+    for (int k = 0; k < 6; ++k) {
+      if (!finite(values[k])) {
+        return fail(Status::kInvalidEgo, std::string("ego.frenet.") + names[k] + " = " +
+                                             number(values[k]) + ": must be finite");
+      }
+    }
+    if (ego_lane < 0) {
+      return fail(Status::kInvalidEgo, "ego.lane must be given with a Frenet ego state");
+    }
+    ego_frenet = f;
+  } else {
+    const CartesianState& c = ego.cartesian;
+    const double values[6] = {c.x, c.y, c.heading, c.speed, c.accel, c.curvature};
+    const char* names[6] = {"x", "y", "heading", "speed", "accel", "curvature"};
+    for (int k = 0; k < 6; ++k) {
+      if (!finite(values[k])) {
+        return fail(Status::kInvalidEgo, std::string("ego.") + names[k] + " = " +
+                                             number(values[k]) + ": must be finite");
+      }
+    }
+    if (ego_lane < 0) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < lane_count; ++i) {
+        const auto p = ReferenceLine(lanes[i].centre).project({c.x, c.y});
+        if (p && std::abs(p->d) < best) {
+          best = std::abs(p->d);
+          ego_lane = i;
+        }
+      }
+    }
+  }
+  out.ego_lane = ego_lane;
+  auto reference = std::make_shared<const ReferenceLine>(lanes[ego_lane].centre);
+  out.reference = reference;
+  if (!ego.frenet) {
+    const auto f = reference->to_frenet(ego.cartesian);
+    if (!f) {
+      return fail(Status::kEgoOffReference,
+                  "ego at (" + number(ego.cartesian.x) + ", " + number(ego.cartesian.y) +
+                      ") heading " + number(ego.cartesian.heading) +
+                      " has no Frenet state on lane " + std::to_string(ego_lane) +
+                      " (beyond its centre of curvature, or moving against it)");
+    }
+    ego_frenet = *f;
+  }
+  if (!reference->to_cartesian(ego_frenet)) {
+    return fail(Status::kEgoOffReference, "ego Frenet state has no Cartesian pose on lane " +
+                                              std::to_string(ego_lane));
+  }
+  out.ego_valid = true;
+
+  Scene& scene = out.scene;
+  scene.ego = ego_frenet;
+  scene.ego_length = params.ego_length;
+  scene.ego_width = params.ego_width;
+
+  // --- the three lane bands in the ego lane's frame
+  const CartesianState ego_pose = *reference->to_cartesian(ego_frenet);
+  {
+    LaneBand& c = scene.lanes[static_cast<int>(LaneTag::kCurrent)];
+    const double w = lane_width_near(lanes[ego_lane], *reference, ego_frenet.s);
+    c.exists = true;
+    c.lane_index = ego_lane;
+    c.centre = 0.0;
+    c.d = {-0.5 * w, 0.5 * w};
+  }
+  for (LaneTag tag : {LaneTag::kLeft, LaneTag::kRight}) {
+    const int neighbour = tag == LaneTag::kLeft ? lanes[ego_lane].left : lanes[ego_lane].right;
+    if (neighbour < 0) continue;
+    const ReferenceLine line(lanes[neighbour].centre);
+    const auto p = line.project({ego_pose.x, ego_pose.y});
+    if (!p) continue;
+    LaneBand& band = scene.lanes[static_cast<int>(tag)];
+    const double w = lane_width_near(lanes[neighbour], line, p->s);
+    band.exists = true;
+    band.lane_index = neighbour;
+    band.centre = ego_frenet.d - p->d;  // the ego is p->d to the left of that lane's centre
+    band.d = {band.centre - 0.5 * w, band.centre + 0.5 * w};
+  }
+
+  // --- agents
+  std::set<int> ids;
+  const OrientedBox ego_box{ego_pose.x, ego_pose.y, ego_pose.heading, params.ego_length,
+                            params.ego_width};
+  for (std::size_t i = 0; i < input.agents.size(); ++i) {
+    const Agent& a = input.agents[i];
+    const std::string name = "agents[" + std::to_string(i) + "] (id " + std::to_string(a.id) + ")";
+    const double values[6] = {a.x, a.y, a.heading, a.speed, a.length, a.width};
+    const char* names[6] = {"x", "y", "heading", "speed", "length", "width"};
+    for (int k = 0; k < 6; ++k) {
+      if (!finite(values[k])) {
+        return fail(Status::kInvalidAgent, name + "." + names[k] + " = " + number(values[k]) +
+                                               ": must be finite");
+      }
+    }
+    if (!(a.length > 0.0)) return fail(Status::kInvalidAgent, name + ".length = " + number(a.length) + ": must be > 0");
+    if (!(a.width > 0.0)) return fail(Status::kInvalidAgent, name + ".width = " + number(a.width) + ": must be > 0");
+    if (a.speed < 0.0) return fail(Status::kInvalidAgent, name + ".speed = " + number(a.speed) + ": must be >= 0");
+    if (a.lane < -1 || a.lane >= lane_count) {
+      return fail(Status::kInvalidAgent, name + ".lane = " + std::to_string(a.lane) + ": no such lane");
+    }
+    if (!ids.insert(a.id).second) {
+      return fail(Status::kInvalidAgent, name + ".id repeats an earlier agent's id");
+    }
+    if (overlaps(ego_box, OrientedBox{a.x, a.y, a.heading, a.length, a.width})) {
+      return fail(Status::kInvalidAgent, name + " overlaps the ego at t = 0");
+    }
+    const auto p = reference->project({a.x, a.y});
+    if (!p) continue;
+    if (std::abs(p->s - ego_frenet.s) > params.agent_range) continue;
+    const ReferencePoint r = reference->at(p->s);
+    const double rel = wrap_angle(a.heading - r.heading);
+    const double one_minus_kd = std::max(1e-3, 1.0 - r.kappa * p->d);
+    FrenetAgent f;
+    f.id = a.id;
+    f.input_index = static_cast<int>(i);
+    f.s = p->s;
+    f.d = p->d;
+    f.speed = a.speed * std::cos(rel) / one_minus_kd;
+    f.length = a.length;
+    f.width = a.width;
+    const double half = lateral_half_extent(a.length, a.width, rel);
+    const Interval extent{f.d - half, f.d + half};
+    for (int t = 0; t < 3; ++t) {
+      const LaneBand& band = scene.lanes[t];
+      if (!band.exists) continue;
+      f.in_lane[t] = (a.lane >= 0 && a.lane == band.lane_index) ||
+                     extent.overlap(band.d) > params.lane_overlap_min;
+    }
+    scene.agents.push_back(f);
+  }
+
+  if (input.desired_lane && (*input.desired_lane < 0 || *input.desired_lane >= lane_count)) {
+    return fail(Status::kInvalidDesiredLane, "desired_lane = " + std::to_string(*input.desired_lane) +
+                                                 ": no such lane (road has " +
+                                                 std::to_string(lane_count) + ")");
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+struct Planner::Workspace {
+  std::unique_ptr<QpSolver> solver;
+  std::vector<double> knots;
+  std::optional<ParamError> param_error;
+};
+
+Planner::Planner(PlannerParams params) : params_(std::move(params)), workspace_(new Workspace) {
+  workspace_->param_error = params_.validate();
+  if (!workspace_->param_error) {
+    workspace_->solver = make_qp_solver(params_.qp_backend);
+    workspace_->knots = params_.effective_knots();
+  }
+}
+
+Planner::~Planner() = default;
+Planner::Planner(Planner&&) noexcept = default;
+Planner& Planner::operator=(Planner&&) noexcept = default;
+
+namespace {
+
+// Which behaviour leads towards `desired` from `ego_lane` (walking neighbour links).
+std::optional<Behavior> desired_behavior(const Road& road, int ego_lane, int desired) {
+  if (desired == ego_lane) return Behavior::kKeep;
+  for (Behavior b : {Behavior::kLeft, Behavior::kRight}) {
+    int lane = ego_lane;
+    for (std::size_t hops = 0; hops < road.lanes.size(); ++hops) {
+      lane = b == Behavior::kLeft ? road.lanes[lane].left : road.lanes[lane].right;
+      if (lane < 0) break;
+      if (lane == desired) return b;
+    }
+  }
+  return std::nullopt;
+}
+
+// Solves one candidate with tail removal. Returns true on success.
+bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene,
+                     const std::shared_ptr<const ReferenceLine>& reference,
+                     const PlannerParams& params, QpSolver& solver, StageTimings& timing) {
+  const VoxelSequence& seq = *cand.sequence;
+  auto t_build = Clock::now();
+  const Corridor full = build_corridor(voxels, seq, scene, params);
+  timing.qp_build_us += micros_since(t_build);
+  const int full_len = static_cast<int>(full.segments.size());
+  const int keep_switch = seq.switch_layer >= 0 ? seq.switch_layer + 2 : 1;
+  const int min_len = std::min(full_len, std::max(params.min_layers, keep_switch));
+  const AxisState s0{scene.ego.s, scene.ego.s_dot, scene.ego.s_ddot};
+  const AxisState d0{scene.ego.d, scene.ego.d_dot, scene.ego.d_ddot};
+  cand.failure = CandidateFailure::kQpFailed;
+  for (int len = full_len; len >= min_len; --len) {
+    t_build = Clock::now();
+    Corridor corridor = full;
+    corridor.segments.resize(len);
+    const std::vector<double> knots = corridor_knots(corridor);
+    const auto s_limits = axis_limits(Axis::kS, knots, s0.velocity, s0.accel, params);
+    const auto d_limits = axis_limits(Axis::kD, knots, d0.velocity, d0.accel, params);
+    const QpProblem qs = build_axis_qp(Axis::kS, corridor, s0, s_limits, params);
+    const QpProblem qd = build_axis_qp(Axis::kD, corridor, d0, d_limits, params);
+    timing.qp_build_us += micros_since(t_build);
+    cand.corridor = corridor;
+    cand.layers_used = len;
+    cand.tail_removals = full_len - len;
+
+    const auto t_solve = Clock::now();
+    const QpSolution xs = solver.solve(qs);
+    ++cand.qps_solved;
+    QpSolution xd;
+    if (xs.status == QpStatus::kSolved) {
+      xd = solver.solve(qd);
+      ++cand.qps_solved;
+    }
+    timing.qp_solve_us += micros_since(t_solve);
+    if (xs.status != QpStatus::kSolved || xd.status != QpStatus::kSolved) {
+      cand.failure = CandidateFailure::kQpFailed;
+      cand.reason = xs.status != QpStatus::kSolved
+                        ? std::string("s QP ") + to_string(xs.status)
+                        : std::string("d QP ") + to_string(xd.status);
+    } else {
+      const auto t_verify = Clock::now();
+      auto to_vector = [](const Eigen::VectorXd& x) {
+        return std::vector<double>(x.data(), x.data() + x.size());
+      };
+      Trajectory trajectory(PiecewiseBezier(knots, to_vector(xs.x)),
+                            PiecewiseBezier(knots, to_vector(xd.x)), reference);
+      const VerificationReport report =
+          verify_trajectory(trajectory, corridor, scene.ego, s_limits, d_limits, scene, params);
+      timing.verification_us += micros_since(t_verify);
+      if (report.ok) {
+        cand.failure = CandidateFailure::kNone;
+        cand.reason.clear();
+        cand.qp_objective = xs.objective + xd.objective;
+        cand.trajectory = std::move(trajectory);
+        double cost = 0.0;
+        for (int i = 1; i < len; ++i) {
+          const Voxel& child = voxels.layers[i].voxels[seq.voxels[i]];
+          const Voxel& parent = voxels.layers[i - 1].voxels[seq.voxels[i - 1]];
+          cost += edge_cost(child, parent, params.a_s_max);
+        }
+        cand.sequence_cost = cost;
+        return true;
+      }
+      cand.failure = CandidateFailure::kVerificationFailed;
+      cand.reason = report.reason;
+    }
+    if (!params.tail_removal) break;
+  }
+  return false;
+}
+
+}  // namespace
+
+PlanResult Planner::plan(const PlanningInput& input) {
+  const auto t_start = Clock::now();
+  PlanResult result;
+  for (int b = 0; b < 3; ++b) result.candidates[b].behavior = static_cast<Behavior>(b);
+  if (workspace_->param_error) {
+    result.status = Status::kInvalidParams;
+    result.message = workspace_->param_error->message;
+    result.timing.total_us = micros_since(t_start);
+    return result;
+  }
+  const PlannerParams& params = params_;
+  std::shared_ptr<const ReferenceLine> reference;
+  int ego_lane = -1;
+  auto emergency = [&](Status status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    if (reference) {
+      result.trajectory =
+          emergency_trajectory(result.scene.ego, reference, workspace_->knots.back(), params);
+      result.fallback = true;
+      result.behavior = Behavior::kKeep;
+      result.target_lane = ego_lane;
+    }
+  };
+  // Even the emergency trajectory may fail on memory exhaustion: nothing escapes plan().
+  auto emergency_after_exception = [&](std::string message) {
+    try {
+      emergency(Status::kInternalError, std::move(message));
+    } catch (...) {
+      result.status = Status::kInternalError;
+      result.trajectory = Trajectory();
+      result.fallback = false;
+    }
+  };
+  try {
+    auto t = Clock::now();
+    SceneBuild built = build_scene(input, params);
+    result.timing.input_us = micros_since(t);
+    result.scene = std::move(built.scene);
+    if (built.ego_valid) {
+      reference = built.reference;
+      ego_lane = built.ego_lane;
+    }
+    if (built.status != Status::kSuccess) {
+      if (built.ego_valid) {
+        emergency(built.status, built.message);
+      } else {
+        result.status = built.status;
+        result.message = built.message;
+      }
+      result.timing.total_us = micros_since(t_start);
+      return result;
+    }
+    const Scene& scene = result.scene;
+
+    t = Clock::now();
+    result.voxels = generate_voxels(scene, workspace_->knots, params);
+    result.timing.voxels_us = micros_since(t);
+    t = Clock::now();
+    result.graph = build_voxel_graph(result.voxels, scene, params);
+    const auto sequences = search_sequences(result.voxels, result.graph);
+    result.timing.graph_us = micros_since(t);
+
+    const int full_layers = static_cast<int>(result.voxels.layers.size());
+    bool any_sequence = false;
+    for (int b = 0; b < 3; ++b) {
+      Candidate& cand = result.candidates[b];
+      const LaneTag lane = target_lane(cand.behavior);
+      if (!scene.lanes[static_cast<int>(lane)].exists) {
+        cand.failure = CandidateFailure::kNoLane;
+        cand.reason = std::string("no ") + (lane == LaneTag::kLeft ? "left" : "right") + " lane";
+        continue;
+      }
+      if (!sequences[b]) {
+        cand.failure = CandidateFailure::kNoSequence;
+        cand.reason = result.graph.root < 0 ? "no layer-0 voxel contains the ego"
+                                            : "no voxel sequence ends in the lane";
+        continue;
+      }
+      any_sequence = true;
+      cand.sequence = sequences[b];
+      if (solve_candidate(cand, result.voxels, scene, reference, params, *workspace_->solver,
+                          result.timing)) {
+        cand.selection_cost = cand.sequence_cost +
+                              params.missing_layer_cost * (full_layers - cand.layers_used) +
+                              (cand.behavior == Behavior::kKeep ? 0.0 : params.lane_change_penalty);
+      }
+      result.qps_solved += cand.qps_solved;
+    }
+
+    // --- selection: the desired behaviour when it succeeded, else the least cost (ties: keep,
+    // left, right in that order).
+    int chosen = -1;
+    if (input.desired_lane) {
+      const auto wanted = desired_behavior(input.road, ego_lane, *input.desired_lane);
+      if (wanted && result.candidates[static_cast<int>(*wanted)].failure == CandidateFailure::kNone) {
+        chosen = static_cast<int>(*wanted);
+      }
+    }
+    if (chosen < 0) {
+      for (int b = 0; b < 3; ++b) {
+        const Candidate& cand = result.candidates[b];
+        if (cand.failure != CandidateFailure::kNone) continue;
+        if (chosen < 0 || cand.selection_cost < result.candidates[chosen].selection_cost) chosen = b;
+      }
+    }
+    if (chosen < 0) {
+      std::string why;
+      for (const Candidate& cand : result.candidates) {
+        why += std::string(why.empty() ? "" : "; ") + to_string(cand.behavior) + ": " +
+               to_string(cand.failure) + (cand.reason.empty() ? "" : " (" + cand.reason + ")");
+      }
+      emergency(any_sequence ? Status::kAllCandidatesFailed : Status::kNoCorridor, why);
+    } else {
+      Candidate& cand = result.candidates[chosen];
+      result.status = Status::kSuccess;
+      result.behavior = cand.behavior;
+      result.trajectory = cand.trajectory;
+      result.target_lane = scene.lanes[static_cast<int>(target_lane(cand.behavior))].lane_index;
+      result.message = std::string(to_string(cand.behavior)) + " with " +
+                       std::to_string(cand.layers_used) + " of " + std::to_string(full_layers) +
+                       " layers";
+    }
+  } catch (const std::exception& e) {
+    emergency_after_exception(std::string("exception: ") + e.what());
+  } catch (...) {
+    emergency_after_exception("unknown exception");
+  }
+  result.timing.total_us = micros_since(t_start);
+  return result;
+}
+
+}  // namespace asvp

@@ -1,0 +1,165 @@
+#include "asvp/verification.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "asvp/geometry.hpp"
+
+namespace asvp {
+
+namespace {
+
+struct Checker {
+  double tolerance;
+  VerificationReport report;
+
+  // Records a violation of `value` against `bounds`; returns false on the first failure.
+  bool within(double value, const Interval& bounds, const char* what, int segment, int k) {
+    const double excess = std::max(bounds.lo - value, value - bounds.hi);
+    if (!std::isfinite(value)) return fail(std::string(what) + " is not finite", segment, k, 0.0);
+    if (excess > 0.0) report.worst_violation = std::max(report.worst_violation, excess);
+    if (excess > tolerance) return fail(what, segment, k, excess);
+    return true;
+  }
+  bool fail(const std::string& what, int segment, int k, double excess) {
+    if (report.reason.empty()) {
+      std::ostringstream out;
+      out << what << " violated at segment " << segment;
+      if (k >= 0) out << ", control point " << k;
+      if (excess > 0.0) out << " by " << excess;
+      report.reason = out.str();
+    }
+    report.ok = false;
+    return false;
+  }
+};
+
+}  // namespace
+
+double first_collision_time(const Trajectory& trajectory, const Scene& scene, double dt,
+                            int* agent) {
+  if (agent != nullptr) *agent = -1;
+  if (trajectory.empty() || !(dt > 0.0)) return -1.0;
+  const double end = trajectory.duration();
+  const int steps = static_cast<int>(std::ceil(end / dt - 1e-9));
+  for (int i = 0; i <= steps; ++i) {
+    const double t = std::min(end, i * dt);
+    const FrenetState f = trajectory.frenet_at(t);
+    const double heading =
+        (std::abs(f.s_dot) + std::abs(f.d_dot) > 1e-9) ? std::atan2(f.d_dot, f.s_dot) : 0.0;
+    const OrientedBox ego{f.s, f.d, heading, scene.ego_length, scene.ego_width};
+    for (std::size_t a = 0; a < scene.agents.size(); ++a) {
+      const FrenetAgent& o = scene.agents[a];
+      const OrientedBox box{o.s_at(t), o.d, 0.0, o.length, o.width};
+      if (overlaps(ego, box)) {
+        if (agent != nullptr) *agent = static_cast<int>(a);
+        return t;
+      }
+    }
+  }
+  return -1.0;
+}
+
+VerificationReport verify_trajectory(const Trajectory& trajectory, const Corridor& corridor,
+                                     const FrenetState& initial,
+                                     const std::vector<SegmentLimits>& s_limits,
+                                     const std::vector<SegmentLimits>& d_limits,
+                                     const Scene& scene, const PlannerParams& params) {
+  Checker check{params.verification_tolerance, {true, {}, 0.0}};
+  const int n = trajectory.s().segment_count();
+  if (n != static_cast<int>(corridor.segments.size()) || n != trajectory.d().segment_count() ||
+      static_cast<int>(s_limits.size()) != n || static_cast<int>(d_limits.size()) != n) {
+    check.fail("segment count mismatch", 0, -1, 0.0);
+    return check.report;
+  }
+  for (int i = 0; i < n; ++i) {
+    const CorridorSegment& seg = corridor.segments[i];
+    for (int axis = 0; axis < 2; ++axis) {
+      const PiecewiseBezier& curve = axis == 0 ? trajectory.s() : trajectory.d();
+      const SegmentLimits& lim = axis == 0 ? s_limits[i] : d_limits[i];
+      const Interval& box = axis == 0 ? seg.s : seg.d;
+      const char* names[4] = {axis == 0 ? "s corridor" : "d corridor",
+                              axis == 0 ? "s velocity" : "d velocity",
+                              axis == 0 ? "s acceleration" : "d acceleration",
+                              axis == 0 ? "s jerk" : "d jerk"};
+      const Interval bounds[4] = {box, lim.velocity, lim.acceleration, lim.jerk};
+      for (int order = 0; order <= 3; ++order) {
+        const Eigen::VectorXd cp = curve.derivative_control_points(i, order);
+        for (int k = 0; k < cp.size(); ++k) {
+          if (!check.within(cp[k], bounds[order], names[order], i, k)) return check.report;
+        }
+      }
+      if (axis == 0 && params.front_agent == FrontAgentMode::kHardDistance &&
+          std::isfinite(seg.hard_front_limit)) {
+        const Eigen::VectorXd cp = curve.derivative_control_points(i, 0);
+        for (int k = 0; k < cp.size(); ++k) {
+          if (!check.within(cp[k], {-INFINITY, seg.hard_front_limit}, "front safe distance", i, k)) {
+            return check.report;
+          }
+        }
+      }
+    }
+  }
+  // C2 at every joint, relative to the magnitude of the values compared.
+  for (int i = 0; i + 1 < n; ++i) {
+    const double t = trajectory.s().knots()[i + 1];
+    for (const PiecewiseBezier* curve : {&trajectory.s(), &trajectory.d()}) {
+      for (int order = 0; order <= 2; ++order) {
+        const Eigen::VectorXd left = curve->derivative_control_points(i, order);
+        const Eigen::VectorXd right = curve->derivative_control_points(i + 1, order);
+        const double a = left[left.size() - 1];
+        const double b = right[0];
+        const double scale = std::max(1.0, std::max(std::abs(a), std::abs(b)));
+        if (std::abs(a - b) > params.verification_tolerance * scale) {
+          check.fail("C2 continuity (order " + std::to_string(order) + ") at t = " +
+                         std::to_string(t),
+                     i, -1, std::abs(a - b));
+          return check.report;
+        }
+      }
+    }
+  }
+  // Initial state.
+  const FrenetState start = trajectory.frenet_at(0.0);
+  const double initial_values[6] = {initial.s, initial.s_dot, initial.s_ddot,
+                                    initial.d, initial.d_dot, initial.d_ddot};
+  const double start_values[6] = {start.s, start.s_dot, start.s_ddot,
+                                  start.d, start.d_dot, start.d_ddot};
+  const char* initial_names[6] = {"initial s", "initial s_dot", "initial s_ddot",
+                                  "initial d", "initial d_dot", "initial d_ddot"};
+  for (int k = 0; k < 6; ++k) {
+    const double scale = std::max(1.0, std::abs(initial_values[k]));
+    if (!(std::abs(start_values[k] - initial_values[k]) <= params.verification_tolerance * scale)) {
+      check.fail(initial_names[k], 0, -1, std::abs(start_values[k] - initial_values[k]));
+      return check.report;
+    }
+  }
+  // Curvature where the vehicle moves fast enough for it to mean something.
+  const double end = trajectory.duration();
+  const int steps = static_cast<int>(std::ceil(end / params.verification_dt - 1e-9));
+  for (int i = 0; i <= steps; ++i) {
+    const double t = std::min(end, i * params.verification_dt);
+    const TrajectoryPoint p = trajectory.at(t);
+    if (!p.cartesian_valid) {
+      check.fail("Cartesian conversion at t = " + std::to_string(t), 0, -1, 0.0);
+      return check.report;
+    }
+    if (p.speed >= params.curvature_check_min_speed &&
+        std::abs(p.curvature) > params.curvature_max + params.verification_tolerance) {
+      check.fail("curvature " + std::to_string(p.curvature) + " at t = " + std::to_string(t),
+                 trajectory.s().segment_at(t), -1, std::abs(p.curvature) - params.curvature_max);
+      return check.report;
+    }
+  }
+  int agent = -1;
+  const double hit = first_collision_time(trajectory, scene, params.verification_dt, &agent);
+  if (hit >= 0.0) {
+    check.fail("collision with agent id " + std::to_string(scene.agents[agent].id) +
+                   " at t = " + std::to_string(hit),
+               trajectory.s().segment_at(hit), -1, 0.0);
+  }
+  return check.report;
+}
+
+}  // namespace asvp

@@ -1,0 +1,161 @@
+#include "asvp/voxel_graph.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "asvp/reach.hpp"
+
+namespace asvp {
+
+const char* to_string(Behavior behavior) {
+  switch (behavior) {
+    case Behavior::kKeep: return "keep";
+    case Behavior::kLeft: return "left";
+    case Behavior::kRight: return "right";
+  }
+  return "?";
+}
+
+LaneTag target_lane(Behavior behavior) {
+  switch (behavior) {
+    case Behavior::kLeft: return LaneTag::kLeft;
+    case Behavior::kRight: return LaneTag::kRight;
+    case Behavior::kKeep: break;
+  }
+  return LaneTag::kCurrent;
+}
+
+bool lane_check(const Voxel& child, const Voxel& parent) {
+  if (child.lane == LaneTag::kCurrent) return parent.lane == LaneTag::kCurrent;
+  return parent.lane == child.lane || parent.lane == LaneTag::kCurrent;
+}
+
+double edge_cost(const Voxel& child, const Voxel& parent, double a_max) {
+  const double tau = child.lt;
+  const double scale = a_max * tau * tau;
+  if (!(scale > 0.0)) return 0.0;
+  const double c = 1.0 - child.s.overlap(parent.s) / scale;
+  return std::clamp(c, 0.0, 1.0);
+}
+
+bool intersection_check(const Voxel& child, const Voxel& parent, const VoxelSet& voxels,
+                        const Scene& scene, const PlannerParams& params) {
+  const Interval s_common = child.s.intersect(parent.s);
+  if (!(s_common.length() > 0.0)) return false;
+  if (child.lane == parent.lane) return true;
+  // Lane-change edge C -> L/R. The ego must be able to reach the target corridor laterally by
+  // the time the child layer starts...
+  const Interval reach =
+      lateral_reach(scene.ego.d, scene.ego.d_dot, child.lt, params.a_d_max, params.v_d_max);
+  if (reach.intersect(child.d).empty()) return false;
+  // ...and both lanes must be free around the switch: some target-lane voxel of the parent's
+  // layer and some C voxel of the child's layer overlap parent and child in s (4-way).
+  const VoxelLayer& parent_layer = voxels.layers[parent.layer];
+  const VoxelLayer& child_layer = voxels.layers[child.layer];
+  for (const Voxel& target : parent_layer.voxels) {
+    if (target.lane != child.lane) continue;
+    const Interval three = s_common.intersect(target.s);
+    if (!(three.length() > 0.0)) continue;
+    for (const Voxel& current : child_layer.voxels) {
+      if (current.lane != LaneTag::kCurrent) continue;
+      if (three.intersect(current.s).length() > 0.0) return true;
+    }
+  }
+  return false;
+}
+
+VoxelGraph build_voxel_graph(const VoxelSet& voxels, const Scene& scene,
+                             const PlannerParams& params) {
+  VoxelGraph graph;
+  const std::size_t n = voxels.layers.size();
+  graph.parents.resize(n);
+  if (n == 0) return graph;
+  for (const Voxel& v : voxels.layers[0].voxels) {
+    if (v.lane == LaneTag::kCurrent && v.s.contains(scene.ego.s)) {
+      graph.root = v.index;
+      break;
+    }
+  }
+  graph.parents[0].resize(voxels.layers[0].voxels.size());
+  for (std::size_t i = 1; i < n; ++i) {
+    const auto& layer = voxels.layers[i].voxels;
+    const auto& previous = voxels.layers[i - 1].voxels;
+    graph.parents[i].resize(layer.size());
+    for (const Voxel& child : layer) {
+      auto& edges = graph.parents[i][child.index];
+      for (const Voxel& parent : previous) {
+        if (!lane_check(child, parent)) continue;
+        if (!intersection_check(child, parent, voxels, scene, params)) continue;
+        const double cost = edge_cost(child, parent, params.a_s_max);
+        if (child.lane != LaneTag::kCurrent && cost > params.lane_change_cost_cutoff) continue;
+        edges.push_back({parent.index, cost});
+      }
+    }
+  }
+  return graph;
+}
+
+std::array<std::optional<VoxelSequence>, 3> search_sequences(const VoxelSet& voxels,
+                                                             const VoxelGraph& graph) {
+  std::array<std::optional<VoxelSequence>, 3> result;
+  const std::size_t n = voxels.layers.size();
+  if (n == 0 || graph.root < 0 || graph.parents.size() != n) return result;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // best[i][j]: least cost from the root to voxel j of layer i; via[i][j]: its parent.
+  std::vector<std::vector<double>> best(n);
+  std::vector<std::vector<int>> via(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    best[i].assign(voxels.layers[i].voxels.size(), kInf);
+    via[i].assign(voxels.layers[i].voxels.size(), -1);
+  }
+  best[0][graph.root] = 0.0;
+  for (std::size_t i = 1; i < n; ++i) {
+    for (std::size_t j = 0; j < best[i].size(); ++j) {
+      for (const VoxelEdge& e : graph.parents[i][j]) {
+        const double c = best[i - 1][e.parent];
+        if (c == kInf) continue;
+        const double total = c + e.cost;
+        // Strictly lower wins, so ties keep the lower parent index (edges are in index order).
+        if (total < best[i][j]) {
+          best[i][j] = total;
+          via[i][j] = e.parent;
+        }
+      }
+    }
+  }
+  for (Behavior b : {Behavior::kKeep, Behavior::kLeft, Behavior::kRight}) {
+    const LaneTag lane = target_lane(b);
+    for (std::size_t depth = n; depth-- > 0;) {
+      int pick = -1;
+      for (std::size_t j = 0; j < best[depth].size(); ++j) {
+        if (voxels.layers[depth].voxels[j].lane != lane || best[depth][j] == kInf) continue;
+        if (pick < 0 || best[depth][j] < best[depth][pick]) pick = static_cast<int>(j);
+      }
+      if (pick < 0) continue;
+      VoxelSequence seq;
+      seq.behavior = b;
+      seq.cost = best[depth][pick];
+      seq.voxels.assign(depth + 1, -1);
+      int j = pick;
+      for (std::size_t i = depth + 1; i-- > 0;) {
+        seq.voxels[i] = j;
+        if (i > 0) j = via[i][j];
+      }
+      if (b != Behavior::kKeep) {
+        for (std::size_t i = 0; i + 1 < seq.voxels.size(); ++i) {
+          if (voxels.layers[i].voxels[seq.voxels[i]].lane == LaneTag::kCurrent &&
+              voxels.layers[i + 1].voxels[seq.voxels[i + 1]].lane != LaneTag::kCurrent) {
+            seq.switch_layer = static_cast<int>(i);
+            break;
+          }
+        }
+      }
+      result[static_cast<int>(b)] = std::move(seq);
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace asvp

@@ -1,0 +1,135 @@
+#include "asvp/voxels.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "asvp/reach.hpp"
+
+namespace asvp {
+
+const char* to_string(LaneTag lane) {
+  switch (lane) {
+    case LaneTag::kRight: return "R";
+    case LaneTag::kCurrent: return "C";
+    case LaneTag::kLeft: return "L";
+  }
+  return "?";
+}
+
+Occupancy agent_occupancy(const FrenetAgent& agent, int agent_index, double lt, double ut,
+                          double ego_length, double buffer) {
+  // The agent's centre moves from s_at(lt) to s_at(ut); the ego centre overlaps it when closer
+  // than half of both lengths. min/max keep this right for agents moving backwards too.
+  const double a = agent.s_at(lt);
+  const double b = agent.s_at(ut);
+  const double reach = 0.5 * (ego_length + agent.length) + buffer;
+  return {agent_index, {std::min(a, b) - reach, std::max(a, b) + reach}};
+}
+
+std::vector<FreeRange> free_ranges(const Interval& reach, std::vector<Occupancy> occupancies) {
+  std::vector<FreeRange> ranges;
+  if (reach.empty()) return ranges;
+  // Deterministic order: by lower end, then by agent index.
+  std::sort(occupancies.begin(), occupancies.end(), [](const Occupancy& x, const Occupancy& y) {
+    if (x.s.lo != y.s.lo) return x.s.lo < y.s.lo;
+    return x.agent < y.agent;
+  });
+  double cursor = reach.lo;  // start of the current free stretch
+  int rear = -1;             // agent whose occupancy ends at or below `cursor`
+  double rear_end = -std::numeric_limits<double>::infinity();
+  int beyond = -1;           // nearest agent whose occupancy starts above the reach
+  for (const Occupancy& o : occupancies) {
+    if (o.s.lo >= reach.hi) {
+      beyond = o.agent;  // sorted by lower end: the first one is the nearest
+      break;
+    }
+    if (o.s.hi <= cursor) {
+      // Entirely below the free stretch: only the nearest one below the reach matters.
+      if (ranges.empty() && o.s.hi > rear_end) {
+        rear = o.agent;
+        rear_end = o.s.hi;
+      }
+      continue;
+    }
+    if (o.s.lo > cursor) ranges.push_back({{cursor, o.s.lo}, o.agent, rear});
+    cursor = o.s.hi;
+    rear = o.agent;
+    rear_end = o.s.hi;
+    if (cursor >= reach.hi) break;
+  }
+  if (cursor < reach.hi) ranges.push_back({{cursor, reach.hi}, beyond, rear});
+  return ranges;
+}
+
+Interval current_lane_bounds(const Scene& scene, int layer, double lt, double ut,
+                             const PlannerParams& params) {
+  const LaneBand& lane = scene.lanes[static_cast<int>(LaneTag::kCurrent)];
+  const double half = 0.5 * scene.ego_width;
+  const Interval corridor{lane.d.lo + half, lane.d.hi - half};
+  const double d0 = scene.ego.d;
+  if (!params.lateral_reachability) {
+    // STV: the lane corridor only; layer 0 must still hold the initial state.
+    return layer == 0 ? corridor.hull({d0, d0}) : corridor;
+  }
+  const Interval at_lt = lateral_reach(d0, scene.ego.d_dot, lt, params.a_d_max, params.v_d_max);
+  const Interval at_ut = lateral_reach(d0, scene.ego.d_dot, ut, params.a_d_max, params.v_d_max);
+  const Interval band = at_lt.hull(at_ut);
+  if (layer == 0) return band;
+  if (!corridor.intersect(at_lt).empty() && !corridor.intersect(at_ut).empty()) return corridor;
+  return band;
+}
+
+VoxelSet generate_voxels(const Scene& scene, const std::vector<double>& knots,
+                         const PlannerParams& params) {
+  VoxelSet set;
+  if (knots.size() < 2) return set;
+  const std::size_t n = knots.size() - 1;
+  set.layers.resize(n);
+  std::vector<Occupancy> occupancies;
+  occupancies.reserve(scene.agents.size());
+  const double half_width = 0.5 * scene.ego_width;
+  for (std::size_t i = 0; i < n; ++i) {
+    VoxelLayer& layer = set.layers[i];
+    layer.layer = static_cast<int>(i);
+    layer.lt = knots[i];
+    layer.ut = knots[i + 1];
+    layer.reach = longitudinal_reach(scene.ego.s, scene.ego.s_dot, layer.lt, layer.ut,
+                                     params.a_s_max, params.v_max);
+    for (LaneTag tag : {LaneTag::kRight, LaneTag::kCurrent, LaneTag::kLeft}) {
+      const int t = static_cast<int>(tag);
+      const LaneBand& band = scene.lanes[t];
+      if (!band.exists) continue;
+      occupancies.clear();
+      for (std::size_t a = 0; a < scene.agents.size(); ++a) {
+        const FrenetAgent& agent = scene.agents[a];
+        if (!agent.in_lane[t]) continue;
+        // In the ego lane the agents behind the ego centre follow the ego; they are theirs to
+        // avoid (method-notes 2), and keeping them would block the root voxel.
+        if (tag == LaneTag::kCurrent && agent.s < scene.ego.s) continue;
+        occupancies.push_back(agent_occupancy(agent, static_cast<int>(a), layer.lt, layer.ut,
+                                              scene.ego_length, params.safety_buffer));
+      }
+      const Interval d_bounds =
+          tag == LaneTag::kCurrent
+              ? current_lane_bounds(scene, static_cast<int>(i), layer.lt, layer.ut, params)
+              : Interval{band.d.lo + half_width, band.d.hi - half_width};
+      for (const FreeRange& range : free_ranges(layer.reach, occupancies)) {
+        Voxel v;
+        v.lane = tag;
+        v.layer = static_cast<int>(i);
+        v.index = static_cast<int>(layer.voxels.size());
+        v.lt = layer.lt;
+        v.ut = layer.ut;
+        v.s = range.s;
+        v.d = d_bounds;
+        v.front_agent = range.front_agent;
+        v.rear_agent = range.rear_agent;
+        layer.voxels.push_back(v);
+      }
+    }
+  }
+  return set;
+}
+
+}  // namespace asvp

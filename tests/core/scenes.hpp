@@ -1,0 +1,61 @@
+#pragma once
+// Small builders of straight-road planning inputs for the planner tests.
+#include <random>
+
+#include "asvp/types.hpp"
+
+namespace asvp::test {
+
+inline constexpr double kLaneWidth = 3.5;
+
+// A straight road of `lanes` lanes; the ego in `ego_lane` at x = 0 with the given speed.
+inline PlanningInput straight_input(int lanes, int ego_lane, double speed, double accel = 0.0) {
+  PlanningInput in;
+  in.road = Road::straight(lanes, kLaneWidth);
+  in.ego.cartesian = {0.0, kLaneWidth * ego_lane, 0.0, speed, accel, 0.0};
+  return in;
+}
+
+inline void add_agent(PlanningInput& in, int id, int lane, double s, double speed,
+                      double length = 5.0, double width = 2.0, double d = 0.0) {
+  Agent a;
+  a.id = id;
+  a.x = s;
+  a.y = kLaneWidth * lane + d;
+  a.speed = speed;
+  a.length = length;
+  a.width = width;
+  a.lane = lane;
+  in.agents.push_back(a);
+}
+
+// A random traffic snapshot: 1-4 lanes, 0-25 agents, none overlapping the ego at t = 0.
+inline PlanningInput random_snapshot(std::mt19937_64& rng) {
+  std::uniform_int_distribution<int> lanes_dist(1, 4), count_dist(0, 25);
+  std::uniform_real_distribution<double> speed(0.0, 22.0), s_dist(-60.0, 120.0),
+      d_dist(-0.6, 0.6), accel(-2.0, 2.0), len(3.5, 12.0), wid(1.6, 2.5), lat(-0.5, 0.5);
+  const int lanes = lanes_dist(rng);
+  const int ego_lane = std::uniform_int_distribution<int>(0, lanes - 1)(rng);
+  PlanningInput in = straight_input(lanes, ego_lane, speed(rng), accel(rng));
+  in.ego.cartesian.y += d_dist(rng);
+  in.ego.cartesian.heading = lat(rng) * 0.1;
+  const int count = count_dist(rng);
+  for (int k = 0; k < count; ++k) {
+    const int lane = std::uniform_int_distribution<int>(0, lanes - 1)(rng);
+    const double s = s_dist(rng);
+    const double length = len(rng);
+    const double width = wid(rng);
+    // Keep clear of the ego footprint at t = 0 (plus a margin).
+    if (std::abs(s) < 0.5 * (4.88 + length) + 1.0 &&
+        std::abs(kLaneWidth * lane - in.ego.cartesian.y) < 0.5 * (1.9 + width) + 0.3) {
+      continue;
+    }
+    add_agent(in, 100 + k, lane, s, speed(rng), length, width, d_dist(rng) * 0.5);
+  }
+  if (std::bernoulli_distribution(0.3)(rng)) {
+    in.desired_lane = std::uniform_int_distribution<int>(0, lanes - 1)(rng);
+  }
+  return in;
+}
+
+}  // namespace asvp::test

@@ -1,0 +1,203 @@
+// Hand-computed values of the reach, occupancy and free-range stages.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "asvp/reach.hpp"
+#include "asvp/voxels.hpp"
+
+namespace asvp {
+namespace {
+
+Scene free_scene(double v0) {
+  Scene scene;
+  scene.ego.s = 0.0;
+  scene.ego.s_dot = v0;
+  scene.ego_length = 4.88;
+  scene.ego_width = 1.9;
+  scene.lanes[1] = LaneBand{true, 1, 0.0, {-1.75, 1.75}};
+  return scene;
+}
+
+TEST(Reach, PaperDefaultsAtFifteenMetresPerSecond) {
+  const PlannerParams p;
+  const auto knots = p.effective_knots();
+  // Layer 0: [0, 0.4]: no braking time, accelerating 0.4 s from 15 at 2: 6 + 0.16.
+  const Interval l0 = longitudinal_reach(0.0, 15.0, knots[0], knots[1], p.a_s_max, p.v_max);
+  EXPECT_NEAR(l0.lo, 0.0, 1e-12);
+  EXPECT_NEAR(l0.hi, 6.16, 1e-12);
+  // Layer 6: [4, 5]: braking 4 s: 60 - 16 = 44; accelerating 2.5 s to 20 (43.75) + 2.5 s at 20.
+  const Interval l6 = longitudinal_reach(0.0, 15.0, knots[6], knots[7], p.a_s_max, p.v_max);
+  EXPECT_NEAR(l6.lo, 44.0, 1e-12);
+  EXPECT_NEAR(l6.hi, 93.75, 1e-12);
+}
+
+TEST(Reach, BrakingStopsAndFastStartCruises) {
+  // From 3 m/s at 2 m/s^2 the vehicle stops after 1.5 s having covered 2.25 m.
+  EXPECT_NEAR(braking_distance(3.0, 2.0, 10.0), 2.25, 1e-12);
+  EXPECT_NEAR(braking_distance(3.0, 2.0, 1.0), 2.0, 1e-12);
+  EXPECT_EQ(braking_distance(-1.0, 2.0, 1.0), 0.0);
+  // Above v_max: cruise at v0, no forced braking.
+  EXPECT_NEAR(accelerating_distance(25.0, 2.0, 20.0, 2.0), 50.0, 1e-12);
+  // a = 0 of time: nothing.
+  EXPECT_EQ(accelerating_distance(10.0, 2.0, 20.0, 0.0), 0.0);
+}
+
+TEST(Reach, LateralReachWithSpeedCap) {
+  // From rest: 0.5 * 2 * t^2 until 1 s (speed 2 = cap), then 2 m/s.
+  const Interval r1 = lateral_reach(0.0, 0.0, 0.5, 2.0, 2.0);
+  EXPECT_NEAR(r1.hi, 0.25, 1e-12);
+  EXPECT_NEAR(r1.lo, -0.25, 1e-12);
+  const Interval r2 = lateral_reach(1.0, 0.0, 2.0, 2.0, 2.0);
+  EXPECT_NEAR(r2.hi, 1.0 + 1.0 + 2.0, 1e-12);
+  // Moving left at 1 m/s: to the right it first has to stop (0.25 m left) then come back.
+  const Interval r3 = lateral_reach(0.0, 1.0, 1.0, 2.0, 2.0);
+  EXPECT_NEAR(r3.lo, 1.0 - 1.0, 1e-12);             // -(-1*1 + 0.5*2*1) = 0
+  EXPECT_NEAR(r3.hi, 1.0 * 0.5 + 0.5 * 2.0 * 0.25 + 2.0 * 0.5, 1e-12);  // cap after 0.5 s
+}
+
+TEST(Voxels, OccupancyUsesBothFootprints) {
+  FrenetAgent a;
+  a.s = 30.0;
+  a.speed = 10.0;
+  a.length = 5.0;
+  const Occupancy o = agent_occupancy(a, 3, 0.4, 0.9, 4.88, 0.0);
+  EXPECT_EQ(o.agent, 3);
+  EXPECT_NEAR(o.s.lo, 34.0 - 4.94, 1e-12);
+  EXPECT_NEAR(o.s.hi, 39.0 + 4.94, 1e-12);
+  const Occupancy b = agent_occupancy(a, 3, 0.4, 0.9, 4.88, 1.0);
+  EXPECT_NEAR(b.s.lo, 34.0 - 5.94, 1e-12);
+}
+
+TEST(Voxels, FreeRangesSubtractTheUnionOfOccupancies) {
+  const Interval reach{0.0, 100.0};
+  // Two overlapping occupancies (agents 0, 1), one disjoint (2), one beyond the reach (3).
+  const auto ranges = free_ranges(reach, {{2, {70.0, 80.0}}, {0, {20.0, 30.0}}, {1, {25.0, 40.0}},
+                                          {3, {120.0, 130.0}}});
+  ASSERT_EQ(ranges.size(), 3u);
+  EXPECT_EQ(ranges[0].s, (Interval{0.0, 20.0}));
+  EXPECT_EQ(ranges[0].front_agent, 0);
+  EXPECT_EQ(ranges[0].rear_agent, -1);
+  EXPECT_EQ(ranges[1].s, (Interval{40.0, 70.0}));
+  EXPECT_EQ(ranges[1].rear_agent, 1);
+  EXPECT_EQ(ranges[1].front_agent, 2);
+  EXPECT_EQ(ranges[2].s, (Interval{80.0, 100.0}));
+  EXPECT_EQ(ranges[2].front_agent, 3);  // beyond the reach, still the next agent ahead
+  EXPECT_EQ(ranges[2].rear_agent, 2);
+}
+
+TEST(Voxels, FreeRangesEdgeCases) {
+  EXPECT_TRUE(free_ranges({0.0, 10.0}, {{0, {-5.0, 15.0}}}).empty());
+  const auto touching = free_ranges({0.0, 10.0}, {{0, {-5.0, 0.0}}, {1, {10.0, 12.0}}});
+  ASSERT_EQ(touching.size(), 1u);
+  EXPECT_EQ(touching[0].s, (Interval{0.0, 10.0}));
+  // Occupancies that only touch the reach do not cut it, but they are the neighbours.
+  EXPECT_EQ(touching[0].front_agent, 1);
+  EXPECT_EQ(touching[0].rear_agent, 0);
+  const auto lone = free_ranges({0.0, 10.0}, {});
+  ASSERT_EQ(lone.size(), 1u);
+  EXPECT_EQ(lone[0].front_agent, -1);
+  EXPECT_EQ(lone[0].rear_agent, -1);
+  EXPECT_TRUE(free_ranges({5.0, 4.0}, {}).empty());
+}
+
+TEST(Voxels, FreeRoadHasOneVoxelPerLayerEqualToTheReach) {
+  const PlannerParams p;
+  const Scene scene = free_scene(15.0);
+  const VoxelSet set = generate_voxels(scene, p.effective_knots(), p);
+  ASSERT_EQ(set.layers.size(), 7u);
+  for (const auto& layer : set.layers) {
+    ASSERT_EQ(layer.voxels.size(), 1u);
+    EXPECT_EQ(layer.voxels[0].s, layer.reach);
+    EXPECT_EQ(layer.voxels[0].lane, LaneTag::kCurrent);
+    EXPECT_EQ(layer.voxels[0].front_agent, -1);
+  }
+  // Layer 0 takes the reachable band: from d = 0 at rest, +-0.5 * 2 * 0.4^2.
+  EXPECT_NEAR(set.layers[0].voxels[0].d.lo, -0.16, 1e-12);
+  EXPECT_NEAR(set.layers[0].voxels[0].d.hi, 0.16, 1e-12);
+  // Later layers: the lane corridor, 1.75 - 0.95 on each side.
+  EXPECT_NEAR(set.layers[3].voxels[0].d.lo, -0.8, 1e-12);
+  EXPECT_NEAR(set.layers[3].voxels[0].d.hi, 0.8, 1e-12);
+}
+
+TEST(Voxels, LeaderSplitsTheReachAndBoundsTheVoxelBelow) {
+  const PlannerParams p;
+  Scene scene = free_scene(15.0);
+  FrenetAgent leader;
+  leader.s = 40.0;
+  leader.speed = 10.0;
+  leader.length = 5.0;
+  leader.in_lane = {false, true, false};
+  scene.agents.push_back(leader);
+  // A follower behind the ego in the ego lane is left out.
+  FrenetAgent follower = leader;
+  follower.s = -10.0;
+  follower.speed = 30.0;
+  scene.agents.push_back(follower);
+  const VoxelSet set = generate_voxels(scene, p.effective_knots(), p);
+  // Layer 6 [4, 5]: occupancy (80 - 4.94, 90 + 4.94); reach [44, 93.75] -> one range below.
+  const auto& l6 = set.layers[6].voxels;
+  ASSERT_EQ(l6.size(), 1u);
+  EXPECT_NEAR(l6[0].s.lo, 44.0, 1e-12);
+  EXPECT_NEAR(l6[0].s.hi, 75.06, 1e-12);
+  EXPECT_EQ(l6[0].front_agent, 0);
+  // Layer 0: occupancy (35.06, 48.94) is beyond the reach [0, 6.16]: untouched, but the
+  // leader is the voxel's front agent.
+  EXPECT_NEAR(set.layers[0].voxels[0].s.hi, 6.16, 1e-12);
+  EXPECT_EQ(set.layers[0].voxels[0].front_agent, 0);
+}
+
+TEST(Voxels, ReachabilityDecidesTheCurrentLaneBand) {
+  PlannerParams p;
+  Scene scene = free_scene(15.0);
+  scene.ego.d = 3.0;  // far outside the corridor [-0.8, 0.8], at rest laterally
+  // Reach at 0.4: 3 +- 0.16; at 0.9: 3 +- 0.81 -> corridor unreachable: the band.
+  const Interval b1 = current_lane_bounds(scene, 1, 0.4, 0.9, p);
+  EXPECT_NEAR(b1.lo, 3.0 - 0.81, 1e-12);
+  EXPECT_NEAR(b1.hi, 3.0 + 0.81, 1e-12);
+  // Layer [2.2, 3.0]: reach at 2.2 is 3 - (1 + 2 * 1.2) = -0.4: corridor reachable.
+  const Interval b4 = current_lane_bounds(scene, 4, 2.2, 3.0, p);
+  EXPECT_NEAR(b4.lo, -0.8, 1e-12);
+  EXPECT_NEAR(b4.hi, 0.8, 1e-12);
+  // STV: no lateral reachability, corridor extended to hold d0 in layer 0 only.
+  p.lateral_reachability = false;
+  const Interval s0 = current_lane_bounds(scene, 0, 0.0, 0.4, p);
+  EXPECT_NEAR(s0.lo, -0.8, 1e-12);
+  EXPECT_NEAR(s0.hi, 3.0, 1e-12);
+  EXPECT_NEAR(current_lane_bounds(scene, 1, 0.4, 0.9, p).hi, 0.8, 1e-12);
+}
+
+TEST(Params, UniformLayersKeepCountAndHorizon) {
+  PlannerParams p;
+  p.uniform_layers = true;
+  const auto k = p.effective_knots();
+  ASSERT_EQ(k.size(), 8u);
+  for (std::size_t i = 0; i < k.size(); ++i) EXPECT_NEAR(k[i], 5.0 * static_cast<double>(i) / 7.0, 1e-12);
+  EXPECT_EQ(k.back(), 5.0);
+}
+
+TEST(Params, ValidateNamesTheFirstBadField) {
+  PlannerParams p;
+  EXPECT_FALSE(p.validate().has_value());
+  p.a_s_max = -1.0;
+  ASSERT_TRUE(p.validate().has_value());
+  EXPECT_EQ(p.validate()->field, "a_s_max");
+  p = {};
+  p.v_max = std::nan("");
+  EXPECT_EQ(p.validate()->field, "v_max");
+  p = {};
+  p.time_knots = {0.0, 1.0, 1.0};
+  EXPECT_EQ(p.validate()->field, "time_knots");
+  p = {};
+  p.v_min = 30.0;
+  EXPECT_EQ(p.validate()->field, "v_min");
+  p = {};
+  p.objective = ObjectiveMode::kJerkEnd;
+  const auto w = p.effective_weights();
+  EXPECT_EQ(w[3], 0.0);
+  EXPECT_EQ(w[4], 0.0);
+  EXPECT_EQ(w[1], 10.0);
+}
+
+}  // namespace
+}  // namespace asvp
