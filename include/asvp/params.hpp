@@ -87,7 +87,8 @@ struct PlannerParams {
   /// Cost counted for every layer a sequence lacks against the full horizon when behaviours
   /// are compared (a missing layer counts as fully blocked) [-].
   double missing_layer_cost = 1.0;
-  /// Use the lateral reachability of the ego for the C voxels (false = STV: lane corridor only).
+  /// Use the lateral reachability of the ego: for the C voxels' lateral bounds and for the
+  /// lane-change edges of the graph (false = STV: lane corridors only, any switch time).
   bool lateral_reachability = true;
 
   // --- tail removal

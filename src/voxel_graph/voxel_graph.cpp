@@ -46,9 +46,12 @@ bool intersection_check(const Voxel& child, const Voxel& parent, const VoxelSet&
   if (child.lane == parent.lane) return true;
   // Lane-change edge C -> L/R. The ego must be able to reach the target corridor laterally by
   // the time the child layer starts...
-  const Interval reach =
-      lateral_reach(scene.ego.d, scene.ego.d_dot, child.lt, params.a_d_max, params.v_d_max);
-  if (reach.intersect(child.d).empty()) return false;
+  // (STV, lateral_reachability = false, has no lateral kinematics in its voxels.)
+  if (params.lateral_reachability) {
+    const Interval reach =
+        lateral_reach(scene.ego.d, scene.ego.d_dot, child.lt, params.a_d_max, params.v_d_max);
+    if (reach.intersect(child.d).empty()) return false;
+  }
   // ...and both lanes must be free around the switch: some target-lane voxel of the parent's
   // layer and some C voxel of the child's layer overlap parent and child in s (4-way).
   const VoxelLayer& parent_layer = voxels.layers[parent.layer];
