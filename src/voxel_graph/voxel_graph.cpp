@@ -48,8 +48,8 @@ bool intersection_check(const Voxel& child, const Voxel& parent, const VoxelSet&
   // the time the child layer starts...
   // (STV, lateral_reachability = false, has no lateral kinematics in its voxels.)
   if (params.lateral_reachability) {
-    const Interval reach =
-        lateral_reach(scene.ego.d, scene.ego.d_dot, child.lt, params.a_d_max, params.v_d_max);
+    const Interval reach = lateral_reach(scene.ego.d, scene.ego.d_dot, scene.ego.d_ddot, child.lt,
+                                         params.a_d_max, params.j_d_max, params.v_d_max);
     if (reach.intersect(child.d).empty()) return false;
   }
   // ...and both lanes must be free around the switch: some target-lane voxel of the parent's

@@ -72,8 +72,11 @@ Interval current_lane_bounds(const Scene& scene, int layer, double lt, double ut
     // STV: the lane corridor only; layer 0 must still hold the initial state.
     return layer == 0 ? corridor.hull({d0, d0}) : corridor;
   }
-  const Interval at_lt = lateral_reach(d0, scene.ego.d_dot, lt, params.a_d_max, params.v_d_max);
-  const Interval at_ut = lateral_reach(d0, scene.ego.d_dot, ut, params.a_d_max, params.v_d_max);
+  const FrenetState& e = scene.ego;
+  const Interval at_lt =
+      lateral_reach(d0, e.d_dot, e.d_ddot, lt, params.a_d_max, params.j_d_max, params.v_d_max);
+  const Interval at_ut =
+      lateral_reach(d0, e.d_dot, e.d_ddot, ut, params.a_d_max, params.j_d_max, params.v_d_max);
   const Interval band = at_lt.hull(at_ut);
   if (layer == 0) return band;
   if (!corridor.intersect(at_lt).empty() && !corridor.intersect(at_ut).empty()) return corridor;
@@ -94,8 +97,9 @@ VoxelSet generate_voxels(const Scene& scene, const std::vector<double>& knots,
     layer.layer = static_cast<int>(i);
     layer.lt = knots[i];
     layer.ut = knots[i + 1];
-    layer.reach = longitudinal_reach(scene.ego.s, scene.ego.s_dot, layer.lt, layer.ut,
-                                     params.a_s_max, params.v_max);
+    layer.reach = longitudinal_reach(scene.ego.s, scene.ego.s_dot, scene.ego.s_ddot, layer.lt,
+                                     layer.ut, params.a_s_max, params.j_s_max, params.v_min,
+                                     params.v_max);
     for (LaneTag tag : {LaneTag::kRight, LaneTag::kCurrent, LaneTag::kLeft}) {
       const int t = static_cast<int>(tag);
       const LaneBand& band = scene.lanes[t];

@@ -149,13 +149,19 @@ void check_limits(const PlanResult& r, const PlannerParams& p, const char* where
   const double vd =
       std::max(p.v_d_max, std::abs(e.d_dot) + e.d_ddot * e.d_ddot / (2.0 * p.j_d_max));
   const double a_d = std::max(p.a_d_max, std::abs(e.d_ddot));
+  // Those peaks are what the fastest (constant-jerk) return reaches; a quintic cannot follow
+  // it exactly, so where a limit is widened it may exceed the peak slightly (slack below).
+  auto tol_for = [tol](double widened, double limit) { return widened > limit ? 0.1 : tol; };
+  const double tv_hi = tol_for(v_hi, p.v_max), tv_lo = tol_for(-v_lo, -p.v_min);
+  const double ta_s = tol_for(a_s, p.a_s_max), tvd = tol_for(vd, p.v_d_max);
+  const double ta_d = tol_for(a_d, p.a_d_max);
   for (double t = 0.0; t <= traj.duration(); t += 0.01) {
     const TrajectoryPoint q = traj.at(t);
-    ASSERT_LE(q.s_dot, v_hi + tol) << where << " t " << t;
-    ASSERT_GE(q.s_dot, v_lo - tol) << where << " t " << t;
-    ASSERT_LE(std::abs(q.s_ddot), a_s + tol) << where << " t " << t;
-    ASSERT_LE(std::abs(q.d_dot), vd + tol) << where << " t " << t;
-    ASSERT_LE(std::abs(q.d_ddot), a_d + tol) << where << " t " << t;
+    ASSERT_LE(q.s_dot, v_hi + tv_hi) << where << " t " << t;
+    ASSERT_GE(q.s_dot, v_lo - tv_lo) << where << " t " << t;
+    ASSERT_LE(std::abs(q.s_ddot), a_s + ta_s) << where << " t " << t;
+    ASSERT_LE(std::abs(q.d_dot), vd + tvd) << where << " t " << t;
+    ASSERT_LE(std::abs(q.d_ddot), a_d + ta_d) << where << " t " << t;
     ASSERT_LE(std::abs(q.s_jerk), p.j_s_max + tol) << where << " t " << t;
     ASSERT_LE(std::abs(q.d_jerk), p.j_d_max + tol) << where << " t " << t;
   }

@@ -23,11 +23,11 @@ TEST(Reach, PaperDefaultsAtFifteenMetresPerSecond) {
   const PlannerParams p;
   const auto knots = p.effective_knots();
   // Layer 0: [0, 0.4]: no braking time, accelerating 0.4 s from 15 at 2: 6 + 0.16.
-  const Interval l0 = longitudinal_reach(0.0, 15.0, knots[0], knots[1], p.a_s_max, p.v_max);
+  const Interval l0 = longitudinal_reach(0.0, 15.0, 0.0, knots[0], knots[1], p.a_s_max, p.j_s_max, p.v_min, p.v_max);
   EXPECT_NEAR(l0.lo, 0.0, 1e-12);
   EXPECT_NEAR(l0.hi, 6.16, 1e-12);
   // Layer 6: [4, 5]: braking 4 s: 60 - 16 = 44; accelerating 2.5 s to 20 (43.75) + 2.5 s at 20.
-  const Interval l6 = longitudinal_reach(0.0, 15.0, knots[6], knots[7], p.a_s_max, p.v_max);
+  const Interval l6 = longitudinal_reach(0.0, 15.0, 0.0, knots[6], knots[7], p.a_s_max, p.j_s_max, p.v_min, p.v_max);
   EXPECT_NEAR(l6.lo, 44.0, 1e-12);
   EXPECT_NEAR(l6.hi, 93.75, 1e-12);
 }
@@ -45,15 +45,32 @@ TEST(Reach, BrakingStopsAndFastStartCruises) {
 
 TEST(Reach, LateralReachWithSpeedCap) {
   // From rest: 0.5 * 2 * t^2 until 1 s (speed 2 = cap), then 2 m/s.
-  const Interval r1 = lateral_reach(0.0, 0.0, 0.5, 2.0, 2.0);
+  const Interval r1 = lateral_reach(0.0, 0.0, 0.0, 0.5, 2.0, 2.0, 2.0);
   EXPECT_NEAR(r1.hi, 0.25, 1e-12);
   EXPECT_NEAR(r1.lo, -0.25, 1e-12);
-  const Interval r2 = lateral_reach(1.0, 0.0, 2.0, 2.0, 2.0);
+  const Interval r2 = lateral_reach(1.0, 0.0, 0.0, 2.0, 2.0, 2.0, 2.0);
   EXPECT_NEAR(r2.hi, 1.0 + 1.0 + 2.0, 1e-12);
   // Moving left at 1 m/s: to the right it first has to stop (0.25 m left) then come back.
-  const Interval r3 = lateral_reach(0.0, 1.0, 1.0, 2.0, 2.0);
+  const Interval r3 = lateral_reach(0.0, 1.0, 0.0, 1.0, 2.0, 2.0, 2.0);
   EXPECT_NEAR(r3.lo, 1.0 - 1.0, 1e-12);             // -(-1*1 + 0.5*2*1) = 0
   EXPECT_NEAR(r3.hi, 1.0 * 0.5 + 0.5 * 2.0 * 0.25 + 2.0 * 0.5, 1e-12);  // cap after 0.5 s
+}
+
+TEST(Reach, InitialAccelerationBeyondTheLimitWidensTheReach) {
+  // a0 = 3.5 > a_max = 2 decays at 2 m/s^3 to 2 in 0.75 s; after 0.4 s (still decaying):
+  // 15 * 0.4 + 3.5 * 0.08 - 2 * 0.064 / 6.
+  const Interval r = longitudinal_reach(0.0, 15.0, 3.5, 0.0, 0.4, 2.0, 2.0, 0.0, 20.0);
+  EXPECT_NEAR(r.hi, 6.0 + 0.28 - 0.128 / 6.0, 1e-12);
+  EXPECT_GT(r.hi, 6.16);  // beyond what a_max alone gives
+  // At the speed cap with a0 = 1 > 0 the speed still rises for 0.5 s: forced displacement
+  // 20 * 0.4 + 0.5 * 0.16 - 2 * 0.064 / 6 > 20 * 0.4.
+  EXPECT_NEAR(reach_displacement(20.0, 1.0, 0.4, 2.0, 2.0, 20.0), 8.0 + 0.08 - 0.128 / 6.0, 1e-12);
+  // Braking harder than a_max: a0 = -4 recovers to -2 in 1 s; in 0.5 s:
+  // 10 * 0.5 - 4 * 0.125 + 2 * 0.125 / 6.
+  const Interval b = longitudinal_reach(0.0, 10.0, -4.0, 0.5, 0.6, 2.0, 2.0, 0.0, 20.0);
+  EXPECT_NEAR(b.lo, 5.0 - 0.5 + 0.25 / 6.0, 1e-12);
+  // Within the limits the jerk changes nothing.
+  EXPECT_NEAR(reach_displacement(10.0, 1.0, 2.0, 2.0, 2.0, 20.0), accelerating_distance(10.0, 2.0, 20.0, 2.0), 1e-12);
 }
 
 TEST(Voxels, OccupancyUsesBothFootprints) {
