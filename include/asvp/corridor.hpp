@@ -3,6 +3,7 @@
 /// From a voxel sequence to the corridor handed to the QP: lane-change revision
 /// (paper III-C, method-notes 4) and the expected end positions / speeds (alpha, beta).
 
+#include <limits>
 #include <vector>
 
 #include "asvp/params.hpp"
@@ -27,7 +28,7 @@ struct CorridorSegment {
   int rear_agent = -1;   ///< Index in Scene::agents of the agent bounding the segment behind.
   /// With FrontAgentMode::kHardDistance: the largest s allowed at the segment's control
   /// points by the front agent's safe distance (+inf without front agent) [m].
-  double hard_front_limit = 0.0;
+  double hard_front_limit = std::numeric_limits<double>::infinity();
 };
 
 /// The corridor of one behaviour.

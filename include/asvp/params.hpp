@@ -31,7 +31,9 @@ enum class QpBackend : int {
 /// How the front agent enters the longitudinal QP.
 enum class FrontAgentMode : int {
   kSoftTarget = 0,   ///< ASVP: expected end positions / speeds (alpha_s, beta_s) as objective terms.
-  kHardDistance = 1, ///< STV-like: a hard safe-distance upper bound in each voxel, no soft targets.
+  /// STV-like: a hard safe-distance upper bound on s in each voxel with a front agent (the
+  /// soft targets stay in the objective unless the objective mode removes them, as STV's does).
+  kHardDistance = 1,
 };
 
 /// A parameter that failed validation: the field's name and why.

@@ -260,7 +260,10 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
   const int full_len = static_cast<int>(full.segments.size());
   const int keep_switch = seq.switch_layer >= 0 ? seq.switch_layer + 2 : 1;
   const int min_len = std::min(full_len, std::max(params.min_layers, keep_switch));
-  const AxisState s0{scene.ego.s, scene.ego.s_dot, scene.ego.s_ddot};
+  // The s QP is solved relative to the ego's position: absolute arc lengths of hundreds of
+  // metres cost the dense solver digits (seen as spurious failures on degenerate problems).
+  const double s_origin = scene.ego.s;
+  const AxisState s0{0.0, scene.ego.s_dot, scene.ego.s_ddot};
   const AxisState d0{scene.ego.d, scene.ego.d_dot, scene.ego.d_ddot};
   cand.failure = CandidateFailure::kQpFailed;
   for (int len = full_len; len >= min_len; --len) {
@@ -270,7 +273,13 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
     const std::vector<double> knots = corridor_knots(corridor);
     const auto s_limits = axis_limits(Axis::kS, knots, s0.velocity, s0.accel, params);
     const auto d_limits = axis_limits(Axis::kD, knots, d0.velocity, d0.accel, params);
-    const QpProblem qs = build_axis_qp(Axis::kS, corridor, s0, s_limits, params);
+    Corridor local = corridor;
+    for (CorridorSegment& seg : local.segments) {
+      seg.s = {seg.s.lo - s_origin, seg.s.hi - s_origin};
+      seg.alpha_s -= s_origin;
+      seg.hard_front_limit -= s_origin;
+    }
+    const QpProblem qs = build_axis_qp(Axis::kS, local, s0, s_limits, params);
     const QpProblem qd = build_axis_qp(Axis::kD, corridor, d0, d_limits, params);
     timing.qp_build_us += micros_since(t_build);
     cand.corridor = corridor;
@@ -296,7 +305,8 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
       auto to_vector = [](const Eigen::VectorXd& x) {
         return std::vector<double>(x.data(), x.data() + x.size());
       };
-      Trajectory trajectory(PiecewiseBezier(knots, to_vector(xs.x)),
+      const Eigen::VectorXd s_points = xs.x.array() + s_origin;
+      Trajectory trajectory(PiecewiseBezier(knots, to_vector(s_points)),
                             PiecewiseBezier(knots, to_vector(xd.x)), reference);
       const VerificationReport report =
           verify_trajectory(trajectory, corridor, scene.ego, s_limits, d_limits, scene, params);

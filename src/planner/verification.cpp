@@ -42,6 +42,26 @@ double first_collision_time(const Trajectory& trajectory, const Scene& scene, do
   if (agent != nullptr) *agent = -1;
   if (trajectory.empty() || !(dt > 0.0)) return -1.0;
   const double end = trajectory.duration();
+  // Only agents whose swept box comes within reach of the trajectory's hull (the convex hull
+  // of the control points bounds the curve) can collide: test those alone.
+  const auto hull = [](const PiecewiseBezier& curve) {
+    const auto& cp = curve.control_points();
+    const auto [lo, hi] = std::minmax_element(cp.begin(), cp.end());
+    return Interval{*lo, *hi};
+  };
+  const Interval ego_s = hull(trajectory.s());
+  const Interval ego_d = hull(trajectory.d());
+  const double ego_radius = 0.5 * std::hypot(scene.ego_length, scene.ego_width);
+  std::vector<int> near;
+  for (std::size_t a = 0; a < scene.agents.size(); ++a) {
+    const FrenetAgent& o = scene.agents[a];
+    const double r = ego_radius + 0.5 * std::hypot(o.length, o.width);
+    const Interval swept{std::min(o.s, o.s_at(end)) - r, std::max(o.s, o.s_at(end)) + r};
+    if (swept.intersect(ego_s).empty()) continue;
+    if (Interval{o.d - r, o.d + r}.intersect(ego_d).empty()) continue;
+    near.push_back(static_cast<int>(a));
+  }
+  if (near.empty()) return -1.0;
   const int steps = static_cast<int>(std::ceil(end / dt - 1e-9));
   for (int i = 0; i <= steps; ++i) {
     const double t = std::min(end, i * dt);
@@ -49,11 +69,11 @@ double first_collision_time(const Trajectory& trajectory, const Scene& scene, do
     const double heading =
         (std::abs(f.s_dot) + std::abs(f.d_dot) > 1e-9) ? std::atan2(f.d_dot, f.s_dot) : 0.0;
     const OrientedBox ego{f.s, f.d, heading, scene.ego_length, scene.ego_width};
-    for (std::size_t a = 0; a < scene.agents.size(); ++a) {
+    for (int a : near) {
       const FrenetAgent& o = scene.agents[a];
       const OrientedBox box{o.s_at(t), o.d, 0.0, o.length, o.width};
       if (overlaps(ego, box)) {
-        if (agent != nullptr) *agent = static_cast<int>(a);
+        if (agent != nullptr) *agent = a;
         return t;
       }
     }

@@ -13,7 +13,7 @@
 ///    are also counted separately: a fallback cycle returned the emergency trajectory);
 ///  - front vehicle: the nearest vehicle ahead (centre x larger) whose footprint overlaps the
 ///    ego's laterally (|dy| < (w_ego + w_other) / 2), from the simulator's ground truth;
-///    gap = bumper to bumper along x;
+///    gap = bumper to bumper along x, its speed = speed * cos(body heading);
 ///  - following: a front vehicle with gap / max(v_ego, 1 m/s) < follow_headway (3 s);
 ///  - response time: response_time() below against the front vehicle, ego and front braking
 ///    at PlannerParams::a_s_max; risk = share of steps with a response time < 1 s;
@@ -134,7 +134,8 @@ struct CycleRecord {
   std::string behavior = "keep"; ///< Chosen behaviour.
   int target_lane = -1;    ///< Lane the plan ends in.
   int ego_lane = -1;       ///< Lane of the ego (reference line) this cycle.
-  double total_us = 0.0;   ///< PlanResult::timing.total_us [us].
+  double total_us = 0.0;   ///< PlanResult::timing.total_us (wall clock) [us].
+  double cpu_us = 0.0;     ///< Thread CPU time of the controller call (runner) [us].
   int qps = 0;             ///< QP solves.
   std::string message;     ///< PlanResult::message.
   // --- detail (filled when the controller is asked for it)
@@ -204,11 +205,13 @@ struct RunMetrics {
   int behavior_flips = 0;       ///< Consecutive cycles left -> right or right -> left.
   double following_s = 0.0;     ///< Time following [s].
   double min_response_time = 0.0; ///< Smallest response time (+inf: never a front vehicle) [s].
+  double min_response_time_at = 0.0; ///< When it occurred [s].
   double risk = 0.0;            ///< Share of steps with response time < risk_response_time.
   Magnitude a_lon, a_lat, j_lon, j_lat; ///< Driven ego [m/s^2], [m/s^3].
   double max_v_lat = 0.0;       ///< Largest |lateral speed| [m/s].
   std::map<std::string, Violation> violations; ///< Keyed v_lon, v_lat, a_lon, a_lat, j_lon, j_lat.
-  Quantiles cycle_time_us;      ///< Planning time per cycle [us].
+  Quantiles cycle_time_us;      ///< Planning time per cycle, PlanResult timing (wall) [us].
+  Quantiles cycle_cpu_us;       ///< Thread CPU time per cycle (unaffected by a loaded machine) [us].
 };
 
 /// A run's metrics with its series (for plots and logs).
@@ -219,7 +222,8 @@ struct RunOutput {
   std::vector<double> v_lon;        ///< Ego longitudinal speed per step [m/s].
   std::vector<double> v_lat;        ///< Ego lateral speed per step [m/s].
   std::vector<char> following;      ///< Per step: 1 while following.
-  std::vector<double> cycle_times_us; ///< Per cycle [us].
+  std::vector<double> cycle_times_us; ///< Per cycle, wall [us].
+  std::vector<double> cycle_cpu_us;   ///< Per cycle, thread CPU [us].
 };
 
 /// One run with the given controller. When `episode` is set, the episode log is written to it
@@ -259,8 +263,9 @@ using ControllerFactory = std::function<std::unique_ptr<CycleController>(std::ui
 /// (for comparisons that must not depend on the machine).
 [[nodiscard]] std::string summary_json(const ClosedLoopConfig& config,
                                        const std::vector<RunOutput>& runs, bool with_timings = true);
-/// The cycle CSV of one run: time, ego state, lane, behaviour, status, fallback, planning time.
-[[nodiscard]] std::string cycles_csv(const RunOutput& run);
+/// The cycle CSV of one run: time, ego state, lane, behaviour, status, fallback, planning time
+/// (wall and CPU; left out with `with_timings` = false), QP solves.
+[[nodiscard]] std::string cycles_csv(const RunOutput& run, bool with_timings = true);
 /// SVG: ego longitudinal and lateral speed over the run with the limits (following shaded).
 [[nodiscard]] std::string speed_profile_svg(const RunOutput& run, const PlannerParams& params);
 /// SVG: distribution of the ego's longitudinal speed over all steps of all runs.

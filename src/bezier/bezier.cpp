@@ -1,0 +1,158 @@
+/// @file bezier.cpp
+/// Quintic Bezier segments in time: the control-point-to-derivative map, the Bernstein Gram
+/// matrix, de Casteljau evaluation and the piecewise curve.
+
+#include "asvp/bezier.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <utility>
+#include <vector>
+
+namespace asvp {
+namespace {
+
+using FixedMap = Eigen::Matrix<double, kBezierControlPoints, kBezierControlPoints>;
+
+/// Binomial coefficient C(n, k) as a double (exact for the small n used here).
+double binomial(int n, int k) {
+  if (k < 0 || k > n) {
+    return 0.0;
+  }
+  k = std::min(k, n - k);
+  double result = 1.0;
+  for (int i = 1; i <= k; ++i) {
+    result = result * static_cast<double>(n - k + i) / static_cast<double>(i);
+  }
+  return result;
+}
+
+/// The derivative map of derivative_map() in a fixed-size matrix (rows 0 .. 5 - order used).
+/// Row k of order r: m! / (m - r)! / dT^r * sum_j (-1)^(r - j) C(r, j) c_{k + j}, the r-th
+/// forward difference of the control points scaled by the degree factors and the duration.
+FixedMap fixed_derivative_map(int order, double duration) {
+  FixedMap map = FixedMap::Zero();
+  double factor = 1.0;
+  for (int i = 0; i < order; ++i) {
+    factor *= static_cast<double>(kBezierDegree - i) / duration;
+  }
+  const int rows = kBezierControlPoints - order;
+  for (int k = 0; k < rows; ++k) {
+    for (int j = 0; j <= order; ++j) {
+      const double sign = ((order - j) % 2 == 0) ? 1.0 : -1.0;
+      map(k, k + j) = factor * sign * binomial(order, j);
+    }
+  }
+  return map;
+}
+
+}  // namespace
+
+Eigen::MatrixXd derivative_map(int order, double duration) {
+  if (order < 0 || order > kBezierDegree) {
+    return Eigen::MatrixXd::Zero(0, kBezierControlPoints);
+  }
+  const FixedMap map = fixed_derivative_map(order, duration);
+  return map.topRows(kBezierControlPoints - order);
+}
+
+Eigen::MatrixXd bernstein_gram(int degree) {
+  if (degree < 0) {
+    return Eigen::MatrixXd::Zero(0, 0);
+  }
+  const int size = degree + 1;
+  Eigen::MatrixXd gram(size, size);
+  const double norm = static_cast<double>(2 * degree + 1);
+  for (int i = 0; i < size; ++i) {
+    for (int j = 0; j < size; ++j) {
+      gram(i, j) = binomial(degree, i) * binomial(degree, j) /
+                   (binomial(2 * degree, i + j) * norm);
+    }
+  }
+  return gram;
+}
+
+double bezier_value(const double* control_points, int count, double x) {
+  if (control_points == nullptr || count <= 0) {
+    return 0.0;
+  }
+  constexpr int kStack = 16;
+  std::array<double, kStack> stack{};
+  std::vector<double> heap;
+  double* work = stack.data();
+  if (count > kStack) {
+    heap.assign(control_points, control_points + count);
+    work = heap.data();
+  } else {
+    std::copy(control_points, control_points + count, work);
+  }
+  const double y = 1.0 - x;
+  for (int level = count - 1; level > 0; --level) {
+    for (int k = 0; k < level; ++k) {
+      work[k] = y * work[k] + x * work[k + 1];
+    }
+  }
+  return work[0];
+}
+
+PiecewiseBezier::PiecewiseBezier(std::vector<double> knots, std::vector<double> control_points) {
+  // An argument outside the precondition gives the empty curve rather than undefined access.
+  bool valid = knots.size() >= 2 &&
+               control_points.size() ==
+                   static_cast<std::size_t>(kBezierControlPoints) * (knots.size() - 1);
+  for (std::size_t i = 0; valid && i < knots.size(); ++i) {
+    valid = std::isfinite(knots[i]) && (i == 0 || knots[i] > knots[i - 1]);
+  }
+  if (valid) {
+    knots_ = std::move(knots);
+    ctrl_ = std::move(control_points);
+  }
+}
+
+int PiecewiseBezier::segment_at(double t) const {
+  const int segments = segment_count();
+  if (segments <= 0) {
+    return -1;
+  }
+  // First knot strictly greater than t; the segment starts at the knot before it.
+  const auto it = std::upper_bound(knots_.begin(), knots_.end(), t);
+  const auto index = static_cast<int>(it - knots_.begin()) - 1;
+  return std::clamp(index, 0, segments - 1);
+}
+
+double PiecewiseBezier::evaluate(double t, int order) const {
+  if (order < 0) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  if (order > kBezierDegree) {
+    return 0.0;
+  }
+  const int segment = segment_at(t);
+  if (segment < 0) {
+    return 0.0;
+  }
+  const auto i = static_cast<std::size_t>(segment);
+  const double lt = knots_[i];
+  const double duration = knots_[i + 1] - lt;
+  const Eigen::Map<const Eigen::Matrix<double, kBezierControlPoints, 1>> points(
+      ctrl_.data() + kBezierControlPoints * i);
+  const Eigen::Matrix<double, kBezierControlPoints, 1> derived =
+      fixed_derivative_map(order, duration) * points;
+  return bezier_value(derived.data(), kBezierControlPoints - order, (t - lt) / duration);
+}
+
+Eigen::VectorXd PiecewiseBezier::derivative_control_points(int segment, int order) const {
+  if (segment < 0 || segment >= segment_count() || order < 0 || order > kBezierDegree) {
+    return Eigen::VectorXd(0);
+  }
+  const auto i = static_cast<std::size_t>(segment);
+  const double duration = knots_[i + 1] - knots_[i];
+  const Eigen::Map<const Eigen::Matrix<double, kBezierControlPoints, 1>> points(
+      ctrl_.data() + kBezierControlPoints * i);
+  return derivative_map(order, duration) * points;
+}
+
+}  // namespace asvp

@@ -1,0 +1,213 @@
+/// @file emergency.cpp
+/// Time-optimal constant-jerk stop of one axis and the emergency trajectory built from it.
+
+#include "asvp/emergency.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+#include "asvp/bezier.hpp"
+
+namespace asvp {
+namespace {
+
+/// Knots closer than this are merged (a shorter piece would make its derivative control points
+/// meaningless in floating point) [s].
+constexpr double kKnotMerge = 1e-6;
+/// Shortest emergency trajectory, so that one always exists [s].
+constexpr double kMinDuration = 1e-3;
+
+/// Position, velocity and acceleration of one axis.
+struct AxisKinematics {
+  double x = 0.0;
+  double v = 0.0;
+  double a = 0.0;
+};
+
+/// Advances a state by `dt` under constant jerk `j`.
+AxisKinematics advance(const AxisKinematics& s, double j, double dt) {
+  return {s.x + s.v * dt + s.a * dt * dt / 2.0 + j * dt * dt * dt / 6.0,
+          s.v + s.a * dt + j * dt * dt / 2.0, s.a + j * dt};
+}
+
+/// The profile's state at time t >= 0 from `start`; at rest after the stop time.
+AxisKinematics profile_state(const StopProfile& p, const AxisKinematics& start, double t) {
+  AxisKinematics state = start;
+  double remaining = std::max(0.0, t);
+  for (int k = 0; k < 4; ++k) {
+    const double d = p.durations[k];
+    if (remaining <= d) {
+      return advance(state, p.jerks[k], remaining);
+    }
+    state = advance(state, p.jerks[k], d);
+    remaining -= d;
+  }
+  // At rest: speed and acceleration are zero by construction (up to rounding); make it exact.
+  state.v = 0.0;
+  state.a = 0.0;
+  return state;
+}
+
+/// The jerk of the profile at time t (0 after the stop).
+double profile_jerk(const StopProfile& p, double t) {
+  double begin = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const double end = begin + p.durations[k];
+    if (t < end) {
+      return p.jerks[k];
+    }
+    begin = end;
+  }
+  return 0.0;
+}
+
+/// Quintic control points (actual positions) of the cubic x0 + v tau + a tau^2/2 + j tau^3/6 on
+/// [0, h]: monomials in u = tau / h, m = {x0, v h, a h^2 / 2, j h^3 / 6, 0, 0}, and the
+/// Bernstein coefficients b_k = sum_{i <= k} C(k, i) / C(5, i) m_i.
+std::array<double, kBezierControlPoints> cubic_to_quintic(const AxisKinematics& s, double j,
+                                                           double h) {
+  const std::array<double, 4> m{s.x, s.v * h, s.a * h * h / 2.0, j * h * h * h / 6.0};
+  std::array<double, kBezierControlPoints> c{};
+  for (int k = 0; k < kBezierControlPoints; ++k) {
+    double sum = 0.0;
+    double ck_i = 1.0;
+    double c5_i = 1.0;
+    for (int i = 0; i <= std::min(k, 3); ++i) {
+      sum += ck_i / c5_i * m[static_cast<std::size_t>(i)];
+      ck_i = ck_i * static_cast<double>(k - i) / static_cast<double>(i + 1);
+      c5_i = c5_i * static_cast<double>(5 - i) / static_cast<double>(i + 1);
+    }
+    c[static_cast<std::size_t>(k)] = sum;
+  }
+  return c;
+}
+
+/// The stop of a positive-direction problem, i.e. one where bringing the acceleration to zero
+/// as fast as possible leaves a non-negative speed v_r = v0 + a0 |a0| / (2 j_max): brake to the
+/// peak deceleration a_p (phase 0), hold it (phase 1), release it to zero (phase 2).
+StopProfile braking_profile(double v0, double a0, double a_max, double j_max) {
+  StopProfile p;
+  p.v0 = v0;
+  p.a0 = a0;
+  double peak = 0.0;  // a_p <= 0
+  if (a0 < -a_max) {
+    // Deceleration beyond the limit: it comes back to -a_max at full jerk (never held beyond).
+    peak = -a_max;
+  } else {
+    // Triangular profile (no hold): v0 + (a0^2 - a_p^2) / (2J) - a_p^2 / (2J) = 0.
+    peak = -std::sqrt(std::max(0.0, a0 * a0 / 2.0 + j_max * v0));
+    peak = std::max(peak, -a_max);
+  }
+  const double first = std::abs(a0 - peak) / j_max;
+  const double first_jerk = a0 > peak ? -j_max : (a0 < peak ? j_max : 0.0);
+  const double last = -peak / j_max;
+  const double dv_first = (a0 + peak) / 2.0 * first;
+  const double dv_last = peak * last / 2.0;
+  double hold = 0.0;
+  if (peak < 0.0) {
+    hold = std::max(0.0, (v0 + dv_first + dv_last) / -peak);
+  }
+  p.durations[0] = first;
+  p.jerks[0] = first > 0.0 ? first_jerk : 0.0;
+  p.durations[1] = hold;
+  p.jerks[1] = 0.0;
+  p.durations[2] = last;
+  p.jerks[2] = last > 0.0 ? j_max : 0.0;
+  return p;
+}
+
+}  // namespace
+
+StopProfile stop_profile(double v0, double a0, double a_max, double j_max) {
+  StopProfile p;
+  p.v0 = v0;
+  p.a0 = a0;
+  if (!std::isfinite(v0) || !std::isfinite(a0) || !std::isfinite(a_max) ||
+      !std::isfinite(j_max) || !(a_max > 0.0) || !(j_max > 0.0)) {
+    return p;
+  }
+  // Speed left after releasing the acceleration as fast as possible decides the direction.
+  const double residual = v0 + a0 * std::abs(a0) / (2.0 * j_max);
+  if (residual >= 0.0) {
+    return braking_profile(v0, a0, a_max, j_max);
+  }
+  StopProfile mirrored = braking_profile(-v0, -a0, a_max, j_max);
+  mirrored.v0 = v0;
+  mirrored.a0 = a0;
+  for (double& jerk : mirrored.jerks) {
+    jerk = -jerk;
+  }
+  return mirrored;
+}
+
+Trajectory emergency_trajectory(const FrenetState& initial,
+                                std::shared_ptr<const ReferenceLine> reference, double horizon,
+                                const PlannerParams& params) {
+  if (!std::isfinite(initial.s) || !std::isfinite(initial.s_dot) ||
+      !std::isfinite(initial.s_ddot) || !std::isfinite(initial.d) ||
+      !std::isfinite(initial.d_dot) || !std::isfinite(initial.d_ddot)) {
+    return {};
+  }
+  const StopProfile lon = stop_profile(initial.s_dot, initial.s_ddot, params.a_s_max, params.j_s_max);
+  const StopProfile lat = stop_profile(initial.d_dot, initial.d_ddot, params.a_d_max, params.j_d_max);
+  const AxisKinematics lon_start{initial.s, initial.s_dot, initial.s_ddot};
+  const AxisKinematics lat_start{initial.d, initial.d_dot, initial.d_ddot};
+
+  const double valid_horizon = std::isfinite(horizon) ? std::max(0.0, horizon) : 0.0;
+  const double duration =
+      std::max({valid_horizon, lon.stop_time(), lat.stop_time(), kMinDuration});
+
+  // Knots: 0, every phase boundary of both axes and the horizon inside (0, duration), the end.
+  std::vector<double> candidates{0.0, duration};
+  if (valid_horizon > 0.0 && valid_horizon < duration) {
+    candidates.push_back(valid_horizon);
+  }
+  for (const StopProfile* p : {&lon, &lat}) {
+    double t = 0.0;
+    for (double d : p->durations) {
+      t += d;
+      if (t > 0.0 && t < duration) {
+        candidates.push_back(t);
+      }
+    }
+  }
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<double> knots{0.0};
+  for (double t : candidates) {
+    if (t - knots.back() > kKnotMerge) {
+      knots.push_back(t);
+    }
+  }
+  // duration is the largest candidate (> kKnotMerge), so the last knot is it or within
+  // kKnotMerge of it: end exactly at duration.
+  if (knots.size() < 2) {
+    knots.push_back(duration);
+  }
+  knots.back() = duration;
+
+  const std::size_t pieces = knots.size() - 1;
+  std::vector<double> s_points;
+  std::vector<double> d_points;
+  s_points.reserve(pieces * kBezierControlPoints);
+  d_points.reserve(pieces * kBezierControlPoints);
+  for (std::size_t i = 0; i < pieces; ++i) {
+    const double begin = knots[i];
+    const double h = knots[i + 1] - begin;
+    const double middle = begin + h / 2.0;
+    const auto s_piece = cubic_to_quintic(profile_state(lon, lon_start, begin),
+                                          profile_jerk(lon, middle), h);
+    const auto d_piece = cubic_to_quintic(profile_state(lat, lat_start, begin),
+                                          profile_jerk(lat, middle), h);
+    s_points.insert(s_points.end(), s_piece.begin(), s_piece.end());
+    d_points.insert(d_points.end(), d_piece.begin(), d_piece.end());
+  }
+  PiecewiseBezier s_curve(knots, std::move(s_points));
+  PiecewiseBezier d_curve(std::move(knots), std::move(d_points));
+  return {std::move(s_curve), std::move(d_curve), std::move(reference)};
+}
+
+}  // namespace asvp
