@@ -4,6 +4,8 @@
 
 #include "asvp/bezier.hpp"
 
+#include "bezier/curve_cache.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,7 +19,17 @@ namespace {
 
 using FixedMap = Eigen::Matrix<double, kBezierControlPoints, kBezierControlPoints>;
 
-/// Binomial coefficient C(n, k) as a double (exact for the small n used here).
+/// C(r, j) for r, j <= 5: the derivative map's coefficients, looked up instead of recomputed
+/// on every evaluation (exact integers, so the same doubles as binomial() below).
+constexpr std::array<std::array<double, kBezierControlPoints>, kBezierControlPoints> kBinomial{{
+    {1, 0, 0, 0, 0, 0},
+    {1, 1, 0, 0, 0, 0},
+    {1, 2, 1, 0, 0, 0},
+    {1, 3, 3, 1, 0, 0},
+    {1, 4, 6, 4, 1, 0},
+    {1, 5, 10, 10, 5, 1},
+}};
+
 double binomial(int n, int k) {
   if (k < 0 || k > n) {
     return 0.0;
@@ -40,10 +52,12 @@ FixedMap fixed_derivative_map(int order, double duration) {
     factor *= static_cast<double>(kBezierDegree - i) / duration;
   }
   const int rows = kBezierControlPoints - order;
-  for (int k = 0; k < rows; ++k) {
-    for (int j = 0; j <= order; ++j) {
-      const double sign = ((order - j) % 2 == 0) ? 1.0 : -1.0;
-      map(k, k + j) = factor * sign * binomial(order, j);
+  const auto& coefficients = kBinomial[static_cast<std::size_t>(order)];
+  for (int j = 0; j <= order; ++j) {
+    const double sign = ((order - j) % 2 == 0) ? 1.0 : -1.0;
+    const double entry = factor * sign * coefficients[static_cast<std::size_t>(j)];
+    for (int k = 0; k < rows; ++k) {
+      map(k, k + j) = entry;
     }
   }
   return map;
@@ -154,5 +168,55 @@ Eigen::VectorXd PiecewiseBezier::derivative_control_points(int segment, int orde
       ctrl_.data() + kBezierControlPoints * i);
   return derivative_map(order, duration) * points;
 }
+
+// ---------------------------------------------------------------------------------------------
+
+namespace detail {
+
+void CurveCache::assign(const PiecewiseBezier& curve) {
+  segments_ = curve.segment_count();
+  knots_.assign(curve.knots().begin(), curve.knots().end());
+  derived_.resize(static_cast<std::size_t>(segments_));
+  exact_.resize(static_cast<std::size_t>(segments_));
+  const std::vector<double>& ctrl = curve.control_points();
+  for (int i = 0; i < segments_; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    const double duration = knots_[si + 1] - knots_[si];
+    const Eigen::Map<const Eigen::Matrix<double, kBezierControlPoints, 1>> points(
+        ctrl.data() + kBezierControlPoints * si);
+    for (int order = 0; order < kOrders; ++order) {
+      const auto so = static_cast<std::size_t>(order);
+      const FixedMap fixed = fixed_derivative_map(order, duration);
+      // PiecewiseBezier::evaluate's product.
+      const Eigen::Matrix<double, kBezierControlPoints, 1> derived = fixed * points;
+      std::copy(derived.data(), derived.data() + kBezierControlPoints, derived_[si][so].begin());
+      // PiecewiseBezier::derivative_control_points's product (dynamic rows, as derivative_map).
+      const int rows = kBezierControlPoints - order;
+      Eigen::MatrixXd& map = maps_[so];
+      map.resize(rows, kBezierControlPoints);
+      map = fixed.topRows(rows);
+      Eigen::VectorXd& out = work_[so];
+      out.resize(rows);
+      out.noalias() = map * points;
+      std::copy(out.data(), out.data() + rows, exact_[si][so].begin());
+    }
+  }
+}
+
+double CurveCache::evaluate(double t, int order) const {
+  if (segments_ <= 0) {
+    return 0.0;
+  }
+  // PiecewiseBezier::segment_at and evaluate, on the stored derivative control points.
+  const auto it = std::upper_bound(knots_.begin(), knots_.end(), t);
+  const int segment = std::clamp(static_cast<int>(it - knots_.begin()) - 1, 0, segments_ - 1);
+  const auto i = static_cast<std::size_t>(segment);
+  const double lt = knots_[i];
+  const double duration = knots_[i + 1] - lt;
+  return bezier_value(derived_[i][static_cast<std::size_t>(order)].data(),
+                      kBezierControlPoints - order, (t - lt) / duration);
+}
+
+}  // namespace detail
 
 }  // namespace asvp

@@ -1,0 +1,58 @@
+// The asvp command-line tool: dispatches to the registered subcommands (see commands.hpp).
+
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <utility>
+
+#include "commands.hpp"
+
+namespace asvp::cli {
+
+namespace {
+std::vector<CommandRegistration>& registry() {
+  static std::vector<CommandRegistration> r;
+  return r;
+}
+}  // namespace
+
+bool register_command(std::string name, int order, Setup setup) {
+  registry().push_back(CommandRegistration{std::move(name), order, setup});
+  return true;
+}
+
+std::vector<CommandRegistration> registered_commands() {
+  std::vector<CommandRegistration> out = registry();
+  std::stable_sort(out.begin(), out.end(), [](const CommandRegistration& a, const CommandRegistration& b) {
+    return a.order != b.order ? a.order < b.order : a.name < b.name;
+  });
+  return out;
+}
+
+}  // namespace asvp::cli
+
+int main(int argc, char** argv) {
+  try {
+    CLI::App app{"asvp: highway trajectory planning with Adaptive Spatio-temporal Voxels"};
+    app.require_subcommand(1);
+    std::vector<std::pair<CLI::App*, asvp::cli::Runner>> commands;
+    for (const auto& reg : asvp::cli::registered_commands()) {
+      asvp::cli::Runner run = reg.setup(app);
+      CLI::App* sub = app.get_subcommand(reg.name);
+      commands.emplace_back(sub, std::move(run));
+    }
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      const int code = app.exit(e);
+      return code == 0 ? 0 : asvp::cli::kExitBadInput;
+    }
+    for (auto& [sub, run] : commands)
+      if (sub && sub->parsed()) return run();
+    std::fprintf(stderr, "asvp: no subcommand given (see --help)\n");
+    return asvp::cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "asvp: internal error: %s\n", e.what());
+    return asvp::cli::kExitFailed;
+  }
+}

@@ -1,0 +1,333 @@
+// `asvp open-loop`: the paper's open-loop replay on recorded traffic (CommonRoad scenes, NGSIM,
+// highD, CitySim, the I-80 car-following pairs). Prints the table in the paper's layout and
+// writes table.md, table.csv, cases.csv, timings.csv and one JSON per case into --out.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "asvp/data/citysim.hpp"
+#include "asvp/data/commonroad.hpp"
+#include "asvp/data/highd.hpp"
+#include "asvp/data/i80_pairs.hpp"
+#include "asvp/data/ngsim.hpp"
+#include "asvp/eval/open_loop.hpp"
+#include "commands.hpp"
+
+namespace asvp::cli {
+
+namespace {
+
+struct OpenLoopOptions {
+  std::vector<std::string> data;
+  std::string format = "auto";
+  int cases = -2;  // -2 = auto (100 per maneuver; all car-following pairs), -1 = all
+  std::uint64_t seed = 0;
+  std::vector<std::string> methods{"asvp"};
+  std::string out = "open_loop_out";
+  double window = 10.0;
+  double stride = 1.0;
+  std::string tracking = "perfect";
+  int threads = 0;
+  std::vector<std::string> only;
+  bool list = false;
+  bool no_case_json = false;
+  bool quiet = false;
+  std::string location;
+};
+
+namespace fs = std::filesystem;
+
+std::string detect_format(const fs::path& p) {
+  const std::string name = p.filename().string();
+  const auto ends = [&](const std::string& suffix) {
+    return name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  if (ends(".xml")) return "commonroad";
+  if (ends(".csv.gz") || name.find("car_following") != std::string::npos) return "i80";
+  if (ends("_tracks.csv")) return "highd";
+  return "";
+}
+
+/// Files of a path: the file itself, or the matching files of a folder (sorted).
+std::vector<fs::path> expand(const std::string& path, const std::string& format) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  if (!fs::is_directory(path, ec)) {
+    out.emplace_back(path);
+    return out;
+  }
+  for (const auto& entry : fs::directory_iterator(path, ec)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string detected = detect_format(entry.path());
+    const std::string ext = entry.path().extension().string();
+    bool take = false;
+    if (format == "auto") {
+      take = !detected.empty();
+    } else if (format == "commonroad" || format == "highd") {
+      take = detected == format;
+    } else if (format == "i80") {
+      take = ext == ".gz" || ext == ".csv";
+    } else {
+      take = ext == ".csv" || ext == ".txt";
+    }
+    if (take) out.push_back(entry.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+int load_scenes(const OpenLoopOptions& o, std::vector<eval::ReplayScene>& scenes) {
+  std::set<std::string> names;
+  for (const std::string& path : o.data) {
+    const auto files = expand(path, o.format);
+    if (files.empty()) {
+      std::fprintf(stderr, "asvp open-loop: %s: no input files\n", path.c_str());
+      return kExitBadInput;
+    }
+    for (const fs::path& file : files) {
+      const std::string format = o.format == "auto" ? detect_format(file) : o.format;
+      std::string stem = file.filename().string();
+      for (const char* ext : {".csv.gz", ".xml", ".csv", ".txt"}) {
+        const std::string e(ext);
+        if (stem.size() > e.size() && stem.compare(stem.size() - e.size(), e.size(), e) == 0) {
+          stem.resize(stem.size() - e.size());
+          break;
+        }
+      }
+      const auto add = [&](eval::ReplayScene s) {
+        if (!names.insert(s.name).second) s.name += "#" + std::to_string(scenes.size());
+        names.insert(s.name);
+        scenes.push_back(std::move(s));
+      };
+      if (format == "commonroad") {
+        auto r = data::load_commonroad(file.string());
+        if (!r) {
+          std::fprintf(stderr, "asvp open-loop: %s\n", r.error().message.c_str());
+          return kExitBadInput;
+        }
+        add({stem, std::move(*r), std::nullopt, false});
+      } else if (format == "ngsim") {
+        data::NgsimOptions no;
+        if (!o.location.empty()) no.location = o.location;
+        auto r = data::load_ngsim(file.string(), no);
+        if (!r) {
+          std::fprintf(stderr, "asvp open-loop: %s\n", r.error().message.c_str());
+          return kExitBadInput;
+        }
+        add({stem, std::move(*r), std::nullopt, false});
+      } else if (format == "highd") {
+        auto r = data::load_highd(file.string());
+        if (!r) {
+          std::fprintf(stderr, "asvp open-loop: %s\n", r.error().message.c_str());
+          return kExitBadInput;
+        }
+        add({stem, std::move(*r), std::nullopt, false});
+      } else if (format == "citysim") {
+        auto r = data::load_citysim(file.string());
+        if (!r) {
+          std::fprintf(stderr, "asvp open-loop: %s\n", r.error().message.c_str());
+          return kExitBadInput;
+        }
+        add({stem, std::move(*r), std::nullopt, false});
+      } else if (format == "i80") {
+        auto r = data::load_i80_pairs(file.string());
+        if (!r) {
+          std::fprintf(stderr, "asvp open-loop: %s\n", r.error().message.c_str());
+          return kExitBadInput;
+        }
+        for (const data::CarFollowingPair& p : *r) add({"pair-" + p.pair_id, data::pair_scene(p), p.follower_id, true});
+      } else {
+        std::fprintf(stderr, "asvp open-loop: %s: cannot tell the format, give --format\n", file.string().c_str());
+        return kExitBadInput;
+      }
+    }
+  }
+  return kExitOk;
+}
+
+void progress_loop(const std::atomic<long>& done, long total, const std::atomic<bool>& stop) {
+  const auto start = std::chrono::steady_clock::now();
+  while (!stop.load()) {
+    const long d = done.load();
+    const double share = total > 0 ? static_cast<double>(d) / static_cast<double>(total) : 1.0;
+    const int width = 40;
+    std::string bar(static_cast<std::size_t>(share * width), '#');
+    bar.resize(width, '.');
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "\r[%s] %ld/%ld cases  %.0f s", bar.c_str(), d, total, elapsed);
+    std::fflush(stderr);
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  }
+  std::fprintf(stderr, "\r%*s\r", 70, "");
+  std::fflush(stderr);
+}
+
+int run_command(const OpenLoopOptions& o) {
+  eval::OpenLoopConfig config;
+  config.window = o.window;
+  config.stride = o.stride;
+  const auto tracking = eval::parse_tracking(o.tracking);
+  if (!tracking) {
+    std::fprintf(stderr, "asvp open-loop: unknown --tracking '%s'\n", o.tracking.c_str());
+    return kExitBadInput;
+  }
+  config.tracking = *tracking;
+  if (const auto bad = config.validate()) {
+    std::fprintf(stderr, "asvp open-loop: %s\n", bad->c_str());
+    return kExitBadInput;
+  }
+  for (const auto& m : o.methods) {
+    if (!eval::method_params(m)) {
+      std::fprintf(stderr, "asvp open-loop: unknown --method '%s'\n", m.c_str());
+      return kExitBadInput;
+    }
+  }
+  std::vector<eval::ReplayScene> scenes;
+  if (const int rc = load_scenes(o, scenes); rc != kExitOk) return rc;
+  bool car_following = !scenes.empty();
+  for (const auto& s : scenes) car_following = car_following && s.whole_scene;
+
+  auto all = eval::enumerate_cases(scenes, config);
+  int lk_all = 0;
+  int lc_all = 0;
+  for (const auto& c : all) (c.maneuver == eval::Maneuver::kLaneKeep ? lk_all : lc_all)++;
+  const int per = o.cases == -2 ? (car_following ? -1 : 100) : o.cases;
+  auto cases = eval::select_cases(all, per, o.seed);
+  if (!o.only.empty()) {
+    std::vector<eval::ReplayCase> picked;
+    for (const auto& c : all)
+      if (std::find(o.only.begin(), o.only.end(), c.id) != o.only.end()) picked.push_back(c);
+    if (picked.size() != o.only.size()) {
+      std::fprintf(stderr, "asvp open-loop: %zu of the %zu --case ids are not eligible cases (see --list)\n",
+                   o.only.size() - picked.size(), o.only.size());
+      return kExitBadInput;
+    }
+    cases = picked;
+  }
+  if (o.list) {
+    std::printf("case,maneuver,start_lane,target_lane,window,full_window\n");
+    for (const auto& c : cases)
+      std::printf("%s,%s,%d,%d,%.1f,%d\n", c.id.c_str(), eval::to_string(c.maneuver), c.start_lane, c.target_lane,
+                  c.window, c.full_window ? 1 : 0);
+    std::fprintf(stderr, "%zu scenes, %d eligible cases (%d LK, %d LC), %zu selected\n", scenes.size(), lk_all + lc_all, lk_all, lc_all,
+                 cases.size());
+    return kExitOk;
+  }
+  if (cases.empty()) {
+    std::fprintf(stderr, "asvp open-loop: no eligible case in the data\n");
+    return kExitBadInput;
+  }
+
+  std::atomic<long> done{0};
+  std::atomic<bool> stop{false};
+  const long total = static_cast<long>(cases.size() * o.methods.size());
+  std::thread bar;
+  if (!o.quiet && isatty(fileno(stderr))) bar = std::thread(progress_loop, std::cref(done), total, std::cref(stop));
+  const auto start = std::chrono::steady_clock::now();
+  const auto results = eval::run_open_loop(scenes, cases, o.methods, config, o.threads, &done);
+  stop = true;
+  if (bar.joinable()) bar.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  try {
+    eval::write_open_loop_outputs(o.out, scenes, results, config, !o.no_case_json);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "asvp open-loop: %s\n", e.what());
+    return kExitFailed;
+  }
+  const auto rows = eval::summarize(results);
+  int errors = 0;
+  for (const auto& r : results) errors += r.error ? 1 : 0;
+  if (!o.quiet) {
+    int lk = 0;
+    int lc = 0;
+    int full = 0;
+    for (const auto& c : cases) {
+      (c.maneuver == eval::Maneuver::kLaneKeep ? lk : lc)++;
+      full += c.full_window ? 1 : 0;
+    }
+    std::printf("Open-loop replay: %zu scene(s), %d eligible cases (%d LK, %d LC), %zu run (%d LK, %d LC), seed %llu\n",
+                scenes.size(), lk_all + lc_all, lk_all, lc_all, cases.size(), lk, lc,
+                static_cast<unsigned long long>(o.seed));
+    std::printf("window %.1f s (%d case(s) with it; the others use their scene's whole length), stride %.1f s, "
+                "tracking %s, 5 Hz\n\n",
+                config.window, full, config.stride, eval::to_string(config.tracking));
+    std::printf("%s\n", eval::table_text(rows).c_str());
+    std::printf("%-8s %-3s %5s %5s %8s %8s %11s %11s %11s %11s\n", "method", "man", "cases", "coll", "planfail", "missed",
+                "acc rms", "acc max", "jerk rms", "jerk max");
+    for (const auto& g : rows) {
+      std::printf("%-8s %-3s %5d %5d %8s %8s %11.3f %11.3f %11.3f %11.3f\n", g.method.c_str(), eval::to_string(g.maneuver),
+                  g.cases, g.collisions, g.method == "human" ? "-" : std::to_string(g.planning_failures).c_str(),
+                  g.method == "human" ? "-" : std::to_string(g.missed_target).c_str(), g.accel.rms, g.accel.max_abs,
+                  g.jerk.rms, g.jerk.max_abs);
+    }
+    for (const auto& g : rows) {
+      if (g.method == "human" || g.plan_ms.count == 0) continue;
+      std::printf("planning time %s %s: mean %.2f ms, median %.2f ms, p99 %.2f ms, max %.2f ms over %d cycles\n",
+                  g.method.c_str(), eval::to_string(g.maneuver), g.plan_ms.mean, g.plan_ms.median, g.plan_ms.p99,
+                  g.plan_ms.max, g.plan_ms.count);
+    }
+    int shown = 0;
+    for (const auto& r : results) {
+      if (!r.collision) continue;
+      if (shown++ == 0) std::printf("\ncollisions:\n");
+      std::printf("  %s %s t=%.2f s vehicle %d %s [%s]: %s\n", r.method.c_str(), r.replay.id.c_str(), r.collision->time,
+                  r.collision->other, r.collision->position.c_str(), r.collision->blame.c_str(),
+                  r.collision->explanation.c_str());
+    }
+    if (errors > 0) std::printf("\n%d case(s) could not be run (see cases.csv, column error)\n", errors);
+    std::printf("\n%zu case run(s) in %.1f s wall; results in %s/\n", results.size(), wall, o.out.c_str());
+  }
+  return errors > 0 ? kExitFailed : kExitOk;
+}
+
+}  // namespace
+
+Runner register_open_loop(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand(
+      "open-loop",
+      "Replay recorded traffic with the planner driving one recorded vehicle (the paper's open-loop test): "
+      "success / failure / risk / efficiency for lane keeping and lane change, against the human driver");
+  auto o = std::make_shared<OpenLoopOptions>();
+  sub->add_option("--data", o->data, "CommonRoad .xml files or folders, or files of --format")->required()->expected(1, -1);
+  sub->add_option("--format", o->format, "Input format (auto: .xml = commonroad, *_tracks.csv = highd, .csv.gz = i80)")
+      ->check(CLI::IsMember({"auto", "commonroad", "ngsim", "highd", "citysim", "i80"}))
+      ->capture_default_str();
+  sub->add_option("--cases", o->cases,
+                  "Cases per maneuver drawn with --seed (default 100, all car-following pairs; -1 = every eligible case)");
+  sub->add_option("--seed", o->seed, "Seed of the case draw")->capture_default_str();
+  sub->add_option("--method", o->methods, "Planner method(s)")
+      ->check(CLI::IsMember(eval::method_names()))
+      ->expected(1, -1)
+      ->capture_default_str();
+  sub->add_option("--out", o->out, "Output directory")->capture_default_str();
+  sub->add_option("--window", o->window, "Replay window [s] (a shorter scene uses its whole length)")->capture_default_str();
+  sub->add_option("--stride", o->stride, "Distance of start steps [s]")->capture_default_str();
+  sub->add_option("--tracking", o->tracking, "perfect: the ego follows the plan; feedforward: kinematic bicycle")
+      ->check(CLI::IsMember({"perfect", "feedforward"}))
+      ->capture_default_str();
+  sub->add_option("--threads", o->threads, "Worker threads (0 = all cores)")->capture_default_str();
+  sub->add_option("--case", o->only, "Run only these case ids (as in cases.csv), e.g. to replay one case");
+  sub->add_option("--location", o->location, "NGSIM DataHub: keep the rows of this Location (e.g. us-101)");
+  sub->add_flag("--list", o->list, "List the selected cases and exit");
+  sub->add_flag("--no-case-json", o->no_case_json, "Do not write cases/<case>.json");
+  sub->add_flag("--quiet", o->quiet, "No progress bar, no table");
+  return [o] { return run_command(*o); };
+}
+
+[[maybe_unused]] static const bool asvp_cli_registered_open_loop = register_command("open-loop", 60, register_open_loop);
+
+}  // namespace asvp::cli

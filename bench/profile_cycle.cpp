@@ -1,0 +1,127 @@
+// asvp_profile_cycle: plans the benchmark corpus (bench/corpus.hpp) for profilers and for
+// before/after checks of optimisations.
+//
+//   asvp_profile_cycle [--groups closed-loop,us101] [--passes N] [--backend active-set|clp]
+//                      [--minutes M]
+//
+// One warm-up pass over the corpus, then `passes` passes inside profiled_passes() (the function
+// scripts/profile.sh restricts callgrind to, so corpus construction -- which runs the planner
+// in the closed loop -- is not counted). Prints the number of cycles, the mean stage times and a
+// digest (FNV-1a over status, behaviour, QP count and the bits of every control point of every
+// returned trajectory): equal digests = bit-identical results.
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "corpus.hpp"
+
+namespace {
+
+struct Digest {
+  std::uint64_t h = 1469598103934665603ULL;
+  void add_bytes(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= b[i];
+      h *= 1099511628211ULL;
+    }
+  }
+  void add(double v) { add_bytes(&v, sizeof v); }
+  void add(int v) { add_bytes(&v, sizeof v); }
+};
+
+void digest_result(Digest& d, const asvp::PlanResult& r) {
+  d.add(static_cast<int>(r.status));
+  d.add(static_cast<int>(r.behavior));
+  d.add(r.qps_solved);
+  for (const asvp::PiecewiseBezier* c : {&r.trajectory.s(), &r.trajectory.d()}) {
+    for (double k : c->knots()) d.add(k);
+    for (double v : c->control_points()) d.add(v);
+  }
+  for (const asvp::Candidate& c : r.candidates) {
+    d.add(static_cast<int>(c.failure));
+    d.add(c.layers_used);
+    d.add(c.qps_solved);
+  }
+}
+
+}  // namespace
+
+namespace asvp::bench {
+
+// Not inlined: scripts/profile.sh passes --toggle-collect=asvp::bench::profiled_passes* .
+[[gnu::noinline]] std::uint64_t profiled_passes(Planner& planner,
+                                                const std::vector<CorpusItem>& corpus, int passes,
+                                                StageTimings& sum, long& cycles) {
+  Digest digest;
+  for (int p = 0; p < passes; ++p) {
+    for (const CorpusItem& item : corpus) {
+      const PlanResult r = planner.plan(item.input);
+      if (p == 0) digest_result(digest, r);
+      sum.input_us += r.timing.input_us;
+      sum.voxels_us += r.timing.voxels_us;
+      sum.graph_us += r.timing.graph_us;
+      sum.qp_build_us += r.timing.qp_build_us;
+      sum.qp_solve_us += r.timing.qp_solve_us;
+      sum.verification_us += r.timing.verification_us;
+      sum.total_us += r.timing.total_us;
+      ++cycles;
+    }
+  }
+  return digest.h;
+}
+
+}  // namespace asvp::bench
+
+int main(int argc, char** argv) {
+  using namespace asvp;
+  std::string groups = "closed-loop,us101";
+  int passes = 1;
+  double minutes = 1.0;
+  PlannerParams params;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", arg.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (arg == "--groups") {
+      groups = value();
+    } else if (arg == "--passes") {
+      passes = std::stoi(value());
+    } else if (arg == "--minutes") {
+      minutes = std::stod(value());
+    } else if (arg == "--backend") {
+      const std::string b = value();
+      params.qp_backend = b == "clp" ? QpBackend::kClp : QpBackend::kActiveSet;
+    } else {
+      std::fprintf(stderr, "usage: %s [--groups closed-loop,us101] [--passes N] "
+                           "[--backend active-set|clp] [--minutes M]\n", argv[0]);
+      return 2;
+    }
+  }
+  bench::CorpusOptions options;
+  options.minutes = minutes;
+  options.us101 = groups.find("us101") != std::string::npos;
+  if (groups.find("closed-loop") == std::string::npos) options.densities.clear();
+  const std::vector<bench::CorpusItem> corpus = bench::make_corpus(options);
+  Planner planner(params);
+  for (const bench::CorpusItem& item : corpus) (void)planner.plan(item.input);  // warm-up
+  StageTimings sum;
+  long cycles = 0;
+  const std::uint64_t digest = bench::profiled_passes(planner, corpus, passes, sum, cycles);
+  const double n = cycles > 0 ? static_cast<double>(cycles) : 1.0;
+  std::printf("corpus %zu inputs, %ld cycles\n", corpus.size(), cycles);
+  std::printf("mean us: input %.1f voxels %.1f graph %.1f qp_build %.1f qp_solve %.1f "
+              "verification %.1f total %.1f\n",
+              sum.input_us / n, sum.voxels_us / n, sum.graph_us / n, sum.qp_build_us / n,
+              sum.qp_solve_us / n, sum.verification_us / n, sum.total_us / n);
+  std::printf("digest %016llx\n", static_cast<unsigned long long>(digest));
+  return 0;
+}

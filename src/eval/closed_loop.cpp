@@ -1,0 +1,610 @@
+/// @file closed_loop.cpp
+/// The closed-loop runner: methods, metrics helpers, one run, many runs in parallel.
+
+#include "asvp/eval/closed_loop.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <ostream>
+#include <stdexcept>
+#include <thread>
+
+namespace asvp::eval {
+
+// ------------------------------------------------------------------ methods
+
+std::vector<std::string> method_names() { return {"asvp"}; }
+
+std::optional<PlannerParams> method_params(std::string_view name) {
+  if (name == "asvp") {
+    return PlannerParams{};
+  }
+  return std::nullopt;
+}
+
+const char* to_string(Tracking tracking) {
+  return tracking == Tracking::kPerfect ? "perfect" : "feedforward";
+}
+
+std::optional<Tracking> parse_tracking(std::string_view name) {
+  if (name == "feedforward") return Tracking::kFeedForward;
+  if (name == "perfect") return Tracking::kPerfect;
+  return std::nullopt;
+}
+
+std::optional<PlannerParams> ClosedLoopConfig::planner_params() const {
+  std::optional<PlannerParams> params = method_params(method);
+  if (params && speed_limit_to_planner) {
+    params->v_max = sim.speed_limit;
+  }
+  return params;
+}
+
+sim::SimConfig ClosedLoopConfig::sim_config(std::uint64_t seed) const {
+  sim::SimConfig c = sim;
+  c.seed = seed;
+  c.duration = minutes * 60.0;
+  if (ego_from_planner) {
+    if (const auto params = planner_params()) {
+      c.ego_length = params->ego_length;
+      c.ego_width = params->ego_width;
+      c.ego_geometry.wheelbase = params->wheelbase;
+      c.ego_geometry.rear_to_centre =
+          std::clamp(0.5 * params->ego_length - params->rear_overhang, 0.0, params->wheelbase);
+    }
+  }
+  return c;
+}
+
+// ------------------------------------------------------------------ metrics helpers
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Bumper gap over time when the front vehicle brakes now and the ego after `delay`.
+struct BrakingPair {
+  double gap, ve, vf, ae, af, delay;
+
+  [[nodiscard]] double front_pos(double t) const {
+    const double stop = vf / af;
+    const double u = std::min(t, stop);
+    return gap + vf * u - 0.5 * af * u * u;
+  }
+  [[nodiscard]] double ego_pos(double t) const {
+    if (t <= delay) return ve * t;
+    const double u = std::min(t - delay, ve / ae);
+    return ve * delay + ve * u - 0.5 * ae * u * u;
+  }
+  [[nodiscard]] double front_speed(double t) const { return std::max(0.0, vf - af * t); }
+  [[nodiscard]] double ego_speed(double t) const {
+    return t <= delay ? ve : std::max(0.0, ve - ae * (t - delay));
+  }
+  [[nodiscard]] double gap_at(double t) const { return front_pos(t) - ego_pos(t); }
+
+  // Smallest gap over all times: at the breakpoints or where the relative speed (linear
+  // between breakpoints) crosses zero.
+  [[nodiscard]] double min_gap() const {
+    std::vector<double> knots{0.0, delay, vf / af, delay + ve / ae};
+    std::sort(knots.begin(), knots.end());
+    double best = gap_at(0.0);
+    for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+      const double t0 = knots[k];
+      const double t1 = knots[k + 1];
+      best = std::min(best, gap_at(t1));
+      if (t1 <= t0) continue;
+      const double r0 = front_speed(t0) - ego_speed(t0);
+      const double r1 = front_speed(t1) - ego_speed(t1);
+      if ((r0 < 0.0 && r1 > 0.0) || (r0 > 0.0 && r1 < 0.0)) {
+        best = std::min(best, gap_at(t0 + (t1 - t0) * r0 / (r0 - r1)));
+      }
+    }
+    return best;
+  }
+};
+
+}  // namespace
+
+double response_time(double gap, double v_ego, double v_front, double a_ego, double a_front) {
+  if (!(v_ego > 0.0)) return kInf;
+  if (!(gap > 0.0)) return 0.0;
+  const double vf = std::max(v_front, 0.0);
+  // Both at rest: the ego stops behind the front vehicle's stopping point. Necessary, and
+  // sufficient when a_front >= a_ego (the ego's closing speed never falls before it stops).
+  const double bound = (gap + vf * vf / (2.0 * a_front) - v_ego * v_ego / (2.0 * a_ego)) / v_ego;
+  if (bound <= 0.0) return 0.0;
+  const double tolerance = 1e-9 * (1.0 + gap);
+  BrakingPair pair{gap, v_ego, vf, a_ego, a_front, bound};
+  if (pair.min_gap() >= -tolerance) return bound;
+  pair.delay = 0.0;
+  if (pair.min_gap() < -tolerance) return 0.0;
+  // The smallest gap falls with the delay: bisect for where it reaches zero.
+  double lo = 0.0;
+  double hi = bound;
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * (1.0 + bound); ++i) {
+    pair.delay = 0.5 * (lo + hi);
+    (pair.min_gap() >= 0.0 ? lo : hi) = pair.delay;
+  }
+  return lo;
+}
+
+Quantiles quantiles(std::vector<double> values) {
+  Quantiles q;
+  q.count = static_cast<int>(values.size());
+  if (values.empty()) return q;
+  std::sort(values.begin(), values.end());
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  const std::size_t n = values.size();
+  q.mean = sum / static_cast<double>(n);
+  q.median = n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  const auto rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n)));
+  q.p99 = values[std::clamp<std::size_t>(rank, 1, n) - 1];
+  q.max = values.back();
+  return q;
+}
+
+Magnitude magnitude(const std::vector<double>& values) {
+  Magnitude m;
+  if (values.empty()) return m;
+  double sum = 0.0;
+  for (const double v : values) {
+    sum += v * v;
+    m.max_abs = std::max(m.max_abs, std::abs(v));
+  }
+  m.rms = std::sqrt(sum / static_cast<double>(values.size()));
+  return m;
+}
+
+// ------------------------------------------------------------------ one run
+
+namespace {
+
+// Fixed-point number for the logs ("null" when not finite).
+void put(std::string& out, double v, int decimals = 3) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  // Avoid "-0.000".
+  if (buf[0] == '-') {
+    bool zero = true;
+    for (const char* p = buf + 1; *p; ++p) zero = zero && (*p == '0' || *p == '.');
+    if (zero) {
+      out += buf + 1;
+      return;
+    }
+  }
+  out += buf;
+}
+
+void put_string(std::string& out, const std::string& s) {
+  out += '"';
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  out += '"';
+}
+
+void put_box(std::string& out, const LogBox& b) {
+  out += "{\"lane\":";
+  put_string(out, b.lane);
+  out += ",\"layer\":" + std::to_string(b.layer) + ",\"lt\":";
+  put(out, b.lt);
+  out += ",\"ut\":";
+  put(out, b.ut);
+  out += ",\"s\":[";
+  put(out, b.s_lo);
+  out += ',';
+  put(out, b.s_hi);
+  out += "],\"d\":[";
+  put(out, b.d_lo);
+  out += ',';
+  put(out, b.d_hi);
+  out += "]}";
+}
+
+std::string header_line(const sim::Simulator& sim, const ClosedLoopConfig& config, std::uint64_t seed) {
+  const sim::SimConfig& c = sim.config();
+  std::string out = "{\"type\":\"header\",\"format\":\"asvp-closed-loop-episode-1\",\"seed\":" +
+                    std::to_string(seed) + ",\"method\":";
+  put_string(out, config.method);
+  out += ",\"tracking\":";
+  put_string(out, to_string(config.tracking));
+  out += ",\"sim_hz\":";
+  put(out, c.sim_hz, 6);
+  out += ",\"plan_hz\":";
+  put(out, c.plan_hz, 6);
+  out += ",\"duration\":";
+  put(out, c.duration, 6);
+  out += ",\"lanes\":" + std::to_string(c.lanes) + ",\"lane_width\":";
+  put(out, c.lane_width, 6);
+  out += ",\"speed_limit\":";
+  put(out, c.speed_limit, 6);
+  out += std::string(",\"see_behind\":") + (c.see_behind ? "true" : "false");
+  out += ",\"step_fields\":[\"id\",\"x\",\"y\",\"heading\",\"speed\"]";
+  out += ",\"trajectory_fields\":[\"t\",\"x\",\"y\",\"speed\",\"s\",\"d\"]";
+  out += ",\"vehicles\":[";
+  bool first = true;
+  for (const auto& v : sim.vehicles()) {
+    if (!first) out += ',';
+    first = false;
+    out += "{\"id\":" + std::to_string(v.id) + ",\"length\":";
+    put(out, v.length);
+    out += ",\"width\":";
+    put(out, v.width);
+    out += '}';
+  }
+  out += "]}\n";
+  return out;
+}
+
+std::string step_line(const sim::Simulator& sim) {
+  std::string out = "{\"type\":\"step\",\"step\":" + std::to_string(sim.step_index()) + ",\"t\":";
+  put(out, sim.time());
+  out += ",\"v\":[";
+  bool first = true;
+  for (const auto& v : sim.vehicles()) {
+    if (!first) out += ',';
+    first = false;
+    out += '[' + std::to_string(v.id) + ',';
+    put(out, v.state.x);
+    out += ',';
+    put(out, v.state.y);
+    out += ',';
+    put(out, v.state.heading, 4);
+    out += ',';
+    put(out, v.state.speed);
+    out += ']';
+  }
+  out += "]}\n";
+  return out;
+}
+
+std::string cycle_line(const CycleRecord& r) {
+  std::string out = "{\"type\":\"cycle\",\"step\":" + std::to_string(r.step) + ",\"t\":";
+  put(out, r.time);
+  out += ",\"status\":";
+  put_string(out, r.status_name);
+  out += std::string(",\"fallback\":") + (r.fallback ? "true" : "false") + ",\"behavior\":";
+  put_string(out, r.behavior);
+  out += ",\"ego_lane\":" + std::to_string(r.ego_lane) +
+         ",\"target_lane\":" + std::to_string(r.target_lane) + ",\"ref\":{\"x0\":";
+  put(out, r.ref_x0);
+  out += ",\"y0\":";
+  put(out, r.ref_y0);
+  out += ",\"heading\":";
+  put(out, r.ref_heading, 6);
+  out += "},\"trajectory\":[";
+  for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+    if (i) out += ',';
+    out += '[';
+    for (std::size_t k = 0; k < 6; ++k) {
+      if (k) out += ',';
+      put(out, r.trajectory[i][k]);
+    }
+    out += ']';
+  }
+  out += "],\"corridor\":[";
+  for (std::size_t i = 0; i < r.corridor.size(); ++i) {
+    if (i) out += ',';
+    put_box(out, r.corridor[i]);
+  }
+  out += "],\"voxels\":[";
+  for (std::size_t i = 0; i < r.voxels.size(); ++i) {
+    if (i) out += ',';
+    put_box(out, r.voxels[i]);
+  }
+  out += "]}\n";
+  return out;
+}
+
+// The ground-truth front vehicle of the ego: nearest ahead overlapping it laterally.
+struct Front {
+  bool exists = false;
+  double gap = 0.0;     // bumper to bumper [m]
+  double speed = 0.0;   // longitudinal [m/s]
+};
+
+Front front_vehicle(const sim::Simulator& sim) {
+  const sim::SimVehicle& ego = sim.ego();
+  Front f;
+  double best = kInf;
+  for (std::size_t j = 1; j < sim.vehicles().size(); ++j) {
+    const sim::SimVehicle& v = sim.vehicles()[j];
+    const double dx = v.state.x - ego.state.x;
+    if (dx <= 0.0 || std::abs(v.state.y - ego.state.y) >= 0.5 * (ego.width + v.width)) continue;
+    if (dx < best) {
+      best = dx;
+      f.exists = true;
+      f.gap = dx - 0.5 * (ego.length + v.length);
+      // Along the body heading (what the planner is given), not the course: a vehicle that
+      // starts a lane change slips by up to ~0.7 rad for one step (instant steering of the
+      // kinematic bicycle), which would briefly collapse its x speed.
+      f.speed = v.state.speed * std::cos(v.state.heading);
+    }
+  }
+  return f;
+}
+
+// CPU time of the calling thread [us].
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
+void check_limit(std::map<std::string, Violation>& violations, const std::string& key,
+                 double excess, double tolerance) {
+  Violation& v = violations[key];
+  if (excess > tolerance) {
+    ++v.steps;
+    v.max_excess = std::max(v.max_excess, excess);
+  }
+}
+
+}  // namespace
+
+RunOutput run_closed_loop(const ClosedLoopConfig& config, std::uint64_t seed,
+                          CycleController& controller, std::ostream* episode,
+                          std::atomic<long>* progress) {
+  if (!config.planner_params()) {
+    throw std::invalid_argument("unknown method '" + config.method + "'");
+  }
+  sim::Simulator sim(config.sim_config(seed));
+  return run_closed_loop(config, sim, controller, episode, progress);
+}
+
+RunOutput run_closed_loop(const ClosedLoopConfig& config, sim::Simulator& sim,
+                          CycleController& controller, std::ostream* episode,
+                          std::atomic<long>* progress) {
+  const std::optional<PlannerParams> params = config.planner_params();
+  if (!params) {
+    throw std::invalid_argument("unknown method '" + config.method + "'");
+  }
+  const bool log = episode != nullptr && config.episode_log;
+  const sim::SimConfig& sc = sim.config();
+  const std::uint64_t seed = sc.seed;
+  const double dt = sim.dt();
+
+  RunOutput out;
+  RunMetrics& m = out.metrics;
+  m.seed = seed;
+  m.min_response_time = kInf;
+  for (const char* key : {"v_lon", "v_lat", "a_lon", "a_lat", "j_lon", "j_lat"}) {
+    m.violations[key] = Violation{};
+  }
+  const double x0 = sim.ego().state.x;
+  const auto ego_speeds = [&] {
+    const sim::VehicleState& s = sim.ego().state;
+    return std::pair<double, double>{s.speed * std::cos(sim::course(s)),
+                                     s.speed * std::sin(sim::course(s))};
+  };
+  const auto following_now = [&](const Front& f, double v_lon) {
+    return f.exists && f.gap / std::max(v_lon, 1.0) < config.follow_headway;
+  };
+
+  if (log) {
+    *episode << header_line(sim, config, seed) << step_line(sim);
+  }
+  auto [v_lon, v_lat] = ego_speeds();
+  out.time.push_back(0.0);
+  out.v_lon.push_back(v_lon);
+  out.v_lat.push_back(v_lat);
+  out.following.push_back(following_now(front_vehicle(sim), v_lon) ? 1 : 0);
+
+  std::vector<double> a_lon, a_lat, j_lon, j_lat;
+  double prev_a_lon = 0.0;
+  double prev_a_lat = 0.0;
+  int settled_lane = sim.ego().lane;
+  std::string prev_behavior = "keep";
+  int run_start_lane = -1;
+  long risk_steps = 0;
+  long steps = 0;
+  long following_steps = 0;
+  std::size_t collisions_seen = sim.collisions().size();
+
+  while (!sim.done()) {
+    if (sim.planning_instant()) {
+      CycleRecord rec;
+      rec.step = sim.step_index();
+      rec.time = sim.time();
+      const sim::VehicleState& es = sim.ego().state;
+      rec.ego_x = es.x;
+      rec.ego_y = es.y;
+      rec.ego_heading = es.heading;
+      rec.ego_speed = es.speed;
+      rec.ego_accel = es.accel;
+      const double cpu0 = thread_cpu_us();
+      sim::EgoCommand cmd = controller.plan(sim.snapshot(), rec, log);
+      rec.cpu_us = thread_cpu_us() - cpu0;
+      sim.command(std::move(cmd));
+      ++m.cycles;
+      if (rec.status != 0) ++m.planning_failures;
+      if (rec.fallback) ++m.fallbacks;
+      ++m.statuses[rec.status_name];
+      out.cycle_times_us.push_back(rec.total_us);
+      out.cycle_cpu_us.push_back(rec.cpu_us);
+      // Lane-change bookkeeping on the chosen behaviours.
+      if (prev_behavior == "keep" && rec.behavior != "keep") {
+        ++m.lane_change_starts;
+        run_start_lane = rec.ego_lane;
+      } else if (prev_behavior != "keep" && rec.behavior != "keep" && prev_behavior != rec.behavior) {
+        ++m.behavior_flips;
+      } else if (prev_behavior != "keep" && rec.behavior == "keep" && rec.ego_lane == run_start_lane) {
+        ++m.aborted_lane_changes;
+      }
+      prev_behavior = rec.behavior;
+      if (log) *episode << cycle_line(rec);
+      rec.trajectory.clear();
+      rec.corridor.clear();
+      rec.voxels.clear();
+      out.cycles.push_back(std::move(rec));
+    }
+    sim.step();
+    ++steps;
+    if (progress) progress->fetch_add(1, std::memory_order_relaxed);
+
+    // Driven kinematics.
+    const auto [vl, vd] = ego_speeds();
+    const double al = (vl - v_lon) / dt;
+    const double ad = (vd - v_lat) / dt;
+    a_lon.push_back(al);
+    a_lat.push_back(ad);
+    if (steps >= 2) {
+      j_lon.push_back((al - prev_a_lon) / dt);
+      j_lat.push_back((ad - prev_a_lat) / dt);
+      check_limit(m.violations, "j_lon", std::abs(j_lon.back()) - params->j_s_max,
+                  config.violation_tolerance);
+      check_limit(m.violations, "j_lat", std::abs(j_lat.back()) - params->j_d_max,
+                  config.violation_tolerance);
+    }
+    check_limit(m.violations, "v_lon", std::max(vl - params->v_max, params->v_min - vl),
+                config.violation_tolerance);
+    check_limit(m.violations, "v_lat", std::abs(vd) - params->v_d_max, config.violation_tolerance);
+    check_limit(m.violations, "a_lon", std::abs(al) - params->a_s_max, config.violation_tolerance);
+    check_limit(m.violations, "a_lat", std::abs(ad) - params->a_d_max, config.violation_tolerance);
+    m.max_v_lat = std::max(m.max_v_lat, std::abs(vd));
+    prev_a_lon = al;
+    prev_a_lat = ad;
+    v_lon = vl;
+    v_lat = vd;
+
+    // Front vehicle, response time, following.
+    const Front f = front_vehicle(sim);
+    if (f.exists) {
+      const double rt = response_time(f.gap, vl, f.speed, params->a_s_max, params->a_s_max);
+      if (rt < m.min_response_time) {
+        m.min_response_time = rt;
+        m.min_response_time_at = sim.time();
+      }
+      if (rt < config.risk_response_time) ++risk_steps;
+    }
+    const bool following = following_now(f, vl);
+    if (following) ++following_steps;
+    out.time.push_back(sim.time());
+    out.v_lon.push_back(vl);
+    out.v_lat.push_back(vd);
+    out.following.push_back(following ? 1 : 0);
+
+    // Settled lane changes.
+    const sim::SimVehicle& ego = sim.ego();
+    const int lane = sc.nearest_lane(ego.state.y);
+    if (lane != settled_lane && std::abs(ego.state.y - sc.lane_centre(lane)) < config.settle_band) {
+      ++m.lane_changes;
+      settled_lane = lane;
+    }
+
+    // Collisions.
+    std::string collision_lines;
+    for (; collisions_seen < sim.collisions().size(); ++collisions_seen) {
+      const sim::CollisionEvent& e = sim.collisions()[collisions_seen];
+      if (e.a == 0) {
+        m.collisions.push_back(
+            CollisionRecord{e.time, e.b, ego.state.x, ego.state.y, ego.state.speed});
+      } else {
+        ++m.other_collisions;
+      }
+      if (log) {
+        collision_lines += "{\"type\":\"collision\",\"step\":" + std::to_string(e.step) + ",\"t\":";
+        put(collision_lines, e.time);
+        collision_lines += ",\"a\":" + std::to_string(e.a) + ",\"b\":" + std::to_string(e.b) + "}\n";
+      }
+    }
+    if (log) *episode << step_line(sim) << collision_lines;
+  }
+
+  m.simulated_s = sim.time();
+  // Reached the full duration (under kStop a collision ends the run early).
+  m.completed = sim.step_index() >= sc.total_steps() &&
+                (m.collisions.empty() || sc.collision_policy == sim::CollisionPolicy::kContinue);
+  m.distance = sim.ego().state.x - x0;
+  m.mean_speed = m.simulated_s > 0.0 ? m.distance / m.simulated_s : 0.0;
+  m.following_s = static_cast<double>(following_steps) * dt;
+  m.risk = steps > 0 ? static_cast<double>(risk_steps) / static_cast<double>(steps) : 0.0;
+  m.a_lon = magnitude(a_lon);
+  m.a_lat = magnitude(a_lat);
+  m.j_lon = magnitude(j_lon);
+  m.j_lat = magnitude(j_lat);
+  m.cycle_time_us = quantiles(out.cycle_times_us);
+  m.cycle_cpu_us = quantiles(out.cycle_cpu_us);
+  if (log) {
+    std::string end = "{\"type\":\"end\",\"step\":" + std::to_string(sim.step_index()) + ",\"t\":";
+    put(end, sim.time());
+    end += ",\"ego_collisions\":" + std::to_string(m.collisions.size()) + "}\n";
+    *episode << end;
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------ many runs
+
+std::vector<RunOutput> run_many(const ClosedLoopConfig& config, std::uint64_t first_seed, int runs,
+                                int threads, const ControllerFactory& factory,
+                                const std::string& episode_dir, std::atomic<long>* progress) {
+  const std::optional<PlannerParams> params = config.planner_params();
+  if (!params) {
+    throw std::invalid_argument("unknown method '" + config.method + "'");
+  }
+  if (const auto error = config.sim_config(first_seed).validate()) {
+    throw std::invalid_argument("scenario: " + *error);
+  }
+  const int n = std::max(runs, 0);
+  std::vector<RunOutput> results(static_cast<std::size_t>(n));
+  std::vector<std::string> errors(static_cast<std::size_t>(n));
+  int workers = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
+  workers = std::clamp(workers, 1, std::max(n, 1));
+  std::atomic<int> next{0};
+
+  const auto work = [&] {
+    for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) {
+      const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(i);
+      try {
+        std::unique_ptr<CycleController> controller =
+            factory ? factory(seed) : std::make_unique<PlannerController>(*params, config);
+        std::ofstream file;
+        std::ostream* episode = nullptr;
+        if (!episode_dir.empty() && config.episode_log) {
+          const std::string path = episode_dir + "/episode_seed" + std::to_string(seed) + ".jsonl";
+          file.open(path, std::ios::binary);
+          if (!file) throw std::runtime_error("cannot write " + path);
+          episode = &file;
+        }
+        results[static_cast<std::size_t>(i)] =
+            run_closed_loop(config, seed, *controller, episode, progress);
+      } catch (const std::exception& e) {
+        errors[static_cast<std::size_t>(i)] = "seed " + std::to_string(seed) + ": " + e.what();
+      }
+    }
+  };
+  if (workers == 1) {
+    work();
+  } else {
+    std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(workers));
+    for (int w = 0; w < workers; ++w) pool.emplace_back(work);
+    for (auto& t : pool) t.join();
+  }
+  for (const std::string& e : errors) {
+    if (!e.empty()) throw std::runtime_error(e);
+  }
+  return results;
+}
+
+}  // namespace asvp::eval

@@ -1,0 +1,155 @@
+/// @file closed_loop_planner.cpp
+/// The planner in the loop: simulator snapshot -> PlanningInput -> PlanResult -> ego command.
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "asvp/eval/closed_loop.hpp"
+#include "asvp/planner.hpp"
+#include "asvp/road.hpp"
+
+namespace asvp::eval {
+
+struct PlannerController::Impl {
+  PlannerParams params;
+  Planner planner;
+  Tracking tracking;
+  double feedforward_time;
+  double duration;
+  std::optional<Road> road;
+
+  Impl(PlannerParams p, const ClosedLoopConfig& config)
+      : params(p),
+        planner(p),
+        tracking(config.tracking),
+        feedforward_time(config.feedforward_time),
+        duration(config.minutes * 60.0) {}
+};
+
+PlannerController::PlannerController(PlannerParams params, const ClosedLoopConfig& config)
+    : impl_(std::make_unique<Impl>(params, config)) {}
+
+PlannerController::~PlannerController() = default;
+
+namespace {
+
+LogBox box_of(LaneTag lane, int layer, double lt, double ut, const Interval& s, const Interval& d) {
+  return LogBox{to_string(lane), layer, lt, ut, s.lo, s.hi, d.lo, d.hi};
+}
+
+}  // namespace
+
+sim::EgoCommand PlannerController::plan(const sim::SimSnapshot& snapshot, CycleRecord& record,
+                                        bool detail) {
+  Impl& im = *impl_;
+  if (!im.road) {
+    // One straight road for the whole run: from 1 km behind the start to beyond where the ego
+    // can get at twice the speed limit.
+    const double x = snapshot.ego.state.x;
+    im.road = Road::straight(snapshot.lanes, snapshot.lane_width, x - 1000.0,
+                             x + 2.0 * snapshot.speed_limit * im.duration + 2000.0);
+  }
+
+  PlanningInput input;
+  input.road = *im.road;
+  const sim::VehicleState& e = snapshot.ego.state;
+  // The planner's state is the centre's motion: its heading is the course (heading + slip).
+  input.ego.cartesian = CartesianState{e.x, e.y, sim::course(e), e.speed, e.accel, e.curvature};
+  input.ego.lane = -1;
+  input.agents.reserve(snapshot.agents.size());
+  for (const sim::PerceivedVehicle& a : snapshot.agents) {
+    Agent agent;
+    agent.id = a.id;
+    agent.x = a.state.x;
+    agent.y = a.state.y;
+    agent.heading = a.state.heading;
+    agent.speed = std::max(a.state.speed, 0.0);
+    agent.length = a.length;
+    agent.width = a.width;
+    agent.lane = -1;
+    input.agents.push_back(agent);
+  }
+
+  const PlanResult result = im.planner.plan(input);
+
+  record.status = static_cast<int>(result.status);
+  record.status_name = to_string(result.status);
+  record.fallback = result.fallback;
+  record.behavior = to_string(result.behavior);
+  record.target_lane = result.target_lane;
+  const LaneBand& current = result.scene.lanes[static_cast<std::size_t>(LaneTag::kCurrent)];
+  record.ego_lane = current.exists ? current.lane_index : snapshot.ego.lane;
+  record.total_us = result.timing.total_us;
+  record.qps = result.qps_solved;
+  record.message = result.message;
+
+  sim::EgoCommand command;
+  const double wheelbase = im.params.wheelbase;
+  if (!result.has_trajectory()) {
+    command.accel = -im.params.a_s_max;  // nothing to follow: brake in lane
+    command.steering = 0.0;
+    return command;
+  }
+  const Trajectory& trajectory = result.trajectory;
+  const double horizon = trajectory.duration();
+  if (im.tracking == Tracking::kPerfect) {
+    const int steps = static_cast<int>(std::lround(snapshot.plan_period / snapshot.sim_dt));
+    for (int j = 1; j <= steps; ++j) {
+      const TrajectoryPoint p = trajectory.at(std::min(j * snapshot.sim_dt, horizon));
+      if (!p.cartesian_valid) break;  // the rest of the period by feed-forward
+      sim::VehicleState s;
+      s.x = p.x;
+      s.y = p.y;
+      s.heading = p.heading;
+      s.speed = std::max(p.speed, 0.0);
+      s.accel = p.accel;
+      s.steering = std::atan(wheelbase * p.curvature);
+      s.slip = 0.0;
+      s.curvature = p.curvature;
+      command.placed.push_back(s);
+    }
+  }
+  const TrajectoryPoint ff = trajectory.at(std::min(im.feedforward_time, horizon));
+  if (ff.cartesian_valid) {
+    command.accel = ff.accel;
+    command.steering = std::atan(wheelbase * ff.curvature);
+  } else {
+    command.accel = ff.s_ddot;
+    command.steering = 0.0;
+  }
+  command.target_lane = result.target_lane;
+
+  if (detail) {
+    if (const auto& ref = trajectory.reference(); ref && ref->points().size() >= 2) {
+      const Vec2 a = ref->points()[0];
+      const Vec2 b = ref->points()[1];
+      record.ref_x0 = a.x;
+      record.ref_y0 = a.y;
+      record.ref_heading = std::atan2(b.y - a.y, b.x - a.x);
+    }
+    for (const TrajectoryPoint& p : trajectory.sample(0.2)) {
+      record.trajectory.push_back({p.t, p.x, p.y, p.speed, p.s, p.d});
+    }
+    if (!result.fallback) {
+      const Candidate& chosen = result.candidates[static_cast<std::size_t>(result.behavior)];
+      int layer = 0;
+      for (const CorridorSegment& seg : chosen.corridor.segments) {
+        record.corridor.push_back(box_of(seg.lane, layer++, seg.lt, seg.ut, seg.s, seg.d));
+      }
+      if (chosen.sequence) {
+        const auto& ids = chosen.sequence->voxels;
+        for (std::size_t i = 0; i < ids.size() && i < result.voxels.layers.size(); ++i) {
+          const auto& layer_voxels = result.voxels.layers[i].voxels;
+          const int k = ids[i];
+          if (k < 0 || static_cast<std::size_t>(k) >= layer_voxels.size()) continue;
+          const Voxel& v = layer_voxels[static_cast<std::size_t>(k)];
+          record.voxels.push_back(box_of(v.lane, v.layer, v.lt, v.ut, v.s, v.d));
+        }
+      }
+    }
+  }
+  return command;
+}
+
+}  // namespace asvp::eval

@@ -1,0 +1,644 @@
+/// @file open_loop.cpp
+/// The open-loop replay protocol: cases, the planner-driven ego against recorded traffic, the
+/// metrics of the planner and of the recorded human, the thread pool.
+
+#include "asvp/eval/open_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <set>
+#include <thread>
+
+#include "asvp/geometry.hpp"
+#include "asvp/planner.hpp"
+#include "asvp/sim/kinematics.hpp"
+#include "asvp/sim/random.hpp"
+#include "open_loop_geometry.hpp"
+
+namespace asvp::eval {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool is_multiple(double value, double unit) {
+  const double q = value / unit;
+  return std::fabs(q - std::round(q)) < 1e-6;
+}
+
+/// Averaged position of a vehicle over +-half steps around `step` (only recorded steps count).
+Vec2 smoothed_position(const data::RecordedVehicle& v, int step, int half) {
+  double sx = 0.0;
+  double sy = 0.0;
+  int n = 0;
+  std::size_t i = detail::lower_state(v, step - half);
+  for (; i < v.states.size() && v.states[i].step <= step + half; ++i) {
+    sx += v.states[i].x;
+    sy += v.states[i].y;
+    ++n;
+  }
+  if (n == 0) return {};
+  return {sx / n, sy / n};
+}
+
+int half_steps(const data::RecordedScene& scene, double smoothing_s) {
+  if (!(scene.dt > 0.0) || !(smoothing_s > 0.0)) return 0;
+  return static_cast<int>(std::floor(smoothing_s / scene.dt + 1e-9));
+}
+
+int recorded_lane_with(const detail::RoadFrames& frames, const data::RecordedScene& scene,
+                       const data::RecordedVehicle& v, int step, double smoothing_s) {
+  if (!v.state_at(step)) return -1;
+  return frames.lane_of(smoothed_position(v, step, half_steps(scene, smoothing_s)));
+}
+
+OrientedBox box_of(const Pose& p) { return OrientedBox{p.x, p.y, p.heading, p.length, p.width}; }
+
+FrontInfo front_with(const detail::RoadFrames& frames, const Pose& subject, const std::vector<Pose>& others,
+                     double brake) {
+  FrontInfo f;
+  f.response_time = kInf;
+  if (frames.size() == 0) return f;
+  const int lane = frames.lane_of({subject.x, subject.y});
+  if (lane < 0) return f;
+  const ReferenceLine& ref = frames.ref(lane);
+  const auto me = ref.project({subject.x, subject.y});
+  if (!me) return f;
+  f.v_subject = subject.speed * std::cos(subject.heading - ref.at(me->s).heading);
+  double best_s = kInf;
+  for (std::size_t i = 0; i < others.size(); ++i) {
+    const Pose& o = others[i];
+    const auto fo = ref.project({o.x, o.y});
+    if (!fo || fo->s <= me->s) continue;
+    if (std::fabs(fo->d - me->d) >= 0.5 * (subject.width + o.width)) continue;
+    if (fo->s < best_s) {
+      best_s = fo->s;
+      f.exists = true;
+      f.index = static_cast<int>(i);
+      f.gap = fo->s - me->s - 0.5 * (subject.length + o.length);
+      f.v_front = o.speed * std::cos(o.heading - ref.at(fo->s).heading);
+    }
+  }
+  if (f.exists) f.response_time = response_time(f.gap, f.v_subject, f.v_front, brake, brake);
+  return f;
+}
+
+/// The recorded vehicles other than the ego at a case time, with their ids.
+struct Traffic {
+  std::vector<Pose> poses;
+  std::vector<int> ids;
+  std::vector<int> vehicle_index; ///< Index into scene.vehicles.
+};
+
+Traffic traffic_at(const data::RecordedScene& scene, int ego_index, double step) {
+  Traffic t;
+  for (std::size_t i = 0; i < scene.vehicles.size(); ++i) {
+    if (static_cast<int>(i) == ego_index) continue;
+    const data::RecordedVehicle& v = scene.vehicles[i];
+    const auto p = detail::pose_at(v, step);
+    if (!p) continue;
+    t.poses.push_back(Pose{p->x, p->y, p->heading, std::max(0.0, p->speed), v.length, v.width});
+    t.ids.push_back(v.id);
+    t.vehicle_index.push_back(static_cast<int>(i));
+  }
+  return t;
+}
+
+sim::VehicleState vehicle_state(const CartesianState& c) {
+  sim::VehicleState s;
+  s.x = c.x;
+  s.y = c.y;
+  s.heading = c.heading;
+  s.speed = std::max(0.0, c.speed);
+  s.accel = c.accel;
+  s.curvature = c.curvature;
+  return s;
+}
+
+CartesianState cartesian_of(const sim::VehicleState& s) {
+  return CartesianState{s.x, s.y, sim::course(s), s.speed, s.accel, s.curvature};
+}
+
+/// A standing vehicle does not reverse: its acceleration is not negative (the emergency
+/// profile of the planner may reach v = 0 with a < 0, which no vehicle at rest has).
+CartesianState at_rest_fix(CartesianState c) {
+  if (c.speed <= 1e-6 && c.accel < 0.0) c.accel = 0.0;
+  return c;
+}
+
+/// How the ego moves over one planning period.
+struct Motion {
+  enum class Kind { kPlan, kBicycle } kind = Kind::kBicycle;
+  const Trajectory* trajectory = nullptr;
+  sim::VehicleState start;
+  double accel = 0.0;
+  double steering = 0.0;
+  sim::BicycleGeometry geometry;
+
+  [[nodiscard]] CartesianState at(double tau, const CartesianState& fallback) const {
+    if (kind == Kind::kPlan && trajectory) {
+      const TrajectoryPoint p = trajectory->at(std::min(tau, trajectory->duration()));
+      if (p.cartesian_valid) return CartesianState{p.x, p.y, p.heading, std::max(0.0, p.speed), p.accel, p.curvature};
+      return fallback;
+    }
+    return cartesian_of(sim::bicycle_step(start, accel, steering, tau, geometry));
+  }
+};
+
+double lateral_rate(const detail::RoadFrames& frames, const Pose& p) {
+  const int lane = frames.lane_of({p.x, p.y});
+  if (lane < 0) return 0.0;
+  const auto fp = frames.ref(lane).project({p.x, p.y});
+  if (!fp) return 0.0;
+  return p.speed * std::sin(p.heading - frames.ref(lane).at(fp->s).heading);
+}
+
+CaseCollision explain_collision(const detail::RoadFrames& frames, const data::RecordedScene& scene,
+                                const data::RecordedVehicle& other, double step, double t, const Pose& ego,
+                                const Pose& o, bool given, double smoothing_s) {
+  CaseCollision c;
+  c.time = t;
+  c.other = other.id;
+  c.at_start = t <= 1e-9;
+  c.ego_speed = ego.speed;
+  c.other_speed = o.speed;
+  const int lane = frames.lane_of({ego.x, ego.y});
+  if (lane >= 0) {
+    const ReferenceLine& ref = frames.ref(lane);
+    const auto fe = ref.project({ego.x, ego.y});
+    const auto fo = ref.project({o.x, o.y});
+    if (fe && fo) {
+      c.ds = fo->s - fe->s;
+      c.dd = fo->d - fe->d;
+    }
+  }
+  c.ego_lateral_speed = lateral_rate(frames, ego);
+  c.other_lateral_speed = lateral_rate(frames, o);
+  const double long_pen = 0.5 * (ego.length + o.length) - std::fabs(c.ds);
+  const double lat_pen = 0.5 * (ego.width + o.width) - std::fabs(c.dd);
+  if (lat_pen >= long_pen) {
+    c.position = c.ds > 0.0 ? "front" : "rear";
+  } else {
+    c.position = "side";
+  }
+  const int one_s = scene.dt > 0.0 ? static_cast<int>(std::lround(1.0 / scene.dt)) : 10;
+  const int k = static_cast<int>(std::lround(step));
+  const int before = recorded_lane_with(frames, scene, other, std::max(k - one_s, other.states.front().step), smoothing_s);
+  const int after = recorded_lane_with(frames, scene, other, std::min(k + one_s, other.states.back().step), smoothing_s);
+  c.other_changing_lane = before >= 0 && after >= 0 && before != after;
+  c.other_given = given;
+  char buf[320];
+  if (c.at_start) {
+    c.blame = "data";
+    std::snprintf(buf, sizeof buf, "recorded footprints of vehicle %d and the ego already overlap at the start", other.id);
+  } else if (c.position == "rear") {
+    c.blame = "replay";
+    std::snprintf(buf, sizeof buf,
+                  "recorded vehicle %d (%.1f m/s) ran into the ego (%.1f m/s) from behind: replayed traffic does not react",
+                  other.id, o.speed, ego.speed);
+  } else if (c.position == "front") {
+    const bool cut_in = c.other_changing_lane && std::fabs(c.other_lateral_speed) > std::fabs(c.ego_lateral_speed);
+    c.blame = cut_in ? "replay" : "planner";
+    std::snprintf(buf, sizeof buf, "ego (%.1f m/s) ran into vehicle %d (%.1f m/s) ahead%s%s", ego.speed, other.id, o.speed,
+                  cut_in ? " that was cutting into the ego's lane" : "", given ? "" : " (not given to the planner)");
+  } else {
+    const bool ego_moves = std::fabs(c.ego_lateral_speed) > std::fabs(c.other_lateral_speed);
+    c.blame = ego_moves ? "planner" : "replay";
+    std::snprintf(buf, sizeof buf, "side contact with vehicle %d: lateral speeds ego %.2f m/s, other %.2f m/s%s", other.id,
+                  c.ego_lateral_speed, c.other_lateral_speed, given ? "" : " (not given to the planner)");
+  }
+  c.explanation = buf;
+  return c;
+}
+
+void finish_metrics(DriverMetrics& m, const std::vector<double>& speeds, const std::vector<double>& rts,
+                    const std::vector<double>& accels, double comfort_dt, double threshold, double eval_dt) {
+  m.samples = static_cast<int>(speeds.size());
+  m.duration = eval_dt * static_cast<double>(speeds.size());
+  double sum = 0.0;
+  for (double v : speeds) sum += v;
+  m.mean_speed = speeds.empty() ? 0.0 : sum / static_cast<double>(speeds.size());
+  m.risky_samples = 0;
+  m.min_response_time = kInf;
+  for (double r : rts) {
+    if (r < threshold) ++m.risky_samples;
+    m.min_response_time = std::min(m.min_response_time, r);
+  }
+  m.risk = risk_share(rts, threshold);
+  m.accel = magnitude(accels);
+  std::vector<double> jerk;
+  for (std::size_t i = 1; i < accels.size(); ++i) jerk.push_back((accels[i] - accels[i - 1]) / comfort_dt);
+  m.jerk = magnitude(jerk);
+  m.comfort_samples = static_cast<int>(accels.size());
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ small public pieces
+
+const char* to_string(Maneuver m) { return m == Maneuver::kLaneChange ? "LC" : "LK"; }
+
+std::optional<std::string> OpenLoopConfig::validate() const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(window)) return "window: must be > 0";
+  if (!positive(stride)) return "stride: must be > 0";
+  if (!positive(plan_period)) return "plan_period: must be > 0";
+  if (!positive(eval_dt) || !is_multiple(plan_period, eval_dt))
+    return "eval_dt: must be > 0 and divide plan_period";
+  if (!positive(comfort_dt) || !is_multiple(comfort_dt, eval_dt)) return "comfort_dt: must be a multiple of eval_dt";
+  if (!positive(feedforward_time)) return "feedforward_time: must be > 0";
+  if (!positive(agent_range)) return "agent_range: must be > 0";
+  if (!positive(risk_response_time)) return "risk_response_time: must be > 0";
+  if (!(std::isfinite(brake_decel) && brake_decel >= 0.0)) return "brake_decel: must be >= 0";
+  if (!(std::isfinite(lane_smoothing) && lane_smoothing >= 0.0)) return "lane_smoothing: must be >= 0";
+  return std::nullopt;
+}
+
+int lane_of_point(const Road& road, Vec2 p) { return detail::RoadFrames(road).lane_of(p); }
+
+int recorded_lane(const data::RecordedScene& scene, const data::RecordedVehicle& vehicle, int step,
+                  double smoothing_s) {
+  const detail::RoadFrames frames(scene.road);
+  return recorded_lane_with(frames, scene, vehicle, step, smoothing_s);
+}
+
+FrontInfo front_response(const Road& road, const Pose& subject, const std::vector<Pose>& others,
+                         double brake_decel) {
+  const detail::RoadFrames frames(road);
+  return front_with(frames, subject, others, brake_decel);
+}
+
+double risk_share(const std::vector<double>& response_times, double threshold) {
+  if (response_times.empty()) return 0.0;
+  long risky = 0;
+  for (double r : response_times)
+    if (r < threshold) ++risky;
+  return static_cast<double>(risky) / static_cast<double>(response_times.size());
+}
+
+// ------------------------------------------------------------------ cases
+
+std::vector<ReplayCase> enumerate_cases(const std::vector<ReplayScene>& scenes, const OpenLoopConfig& config) {
+  std::vector<ReplayCase> out;
+  if (config.validate()) return out;
+  for (std::size_t si = 0; si < scenes.size(); ++si) {
+    const data::RecordedScene& scene = scenes[si].scene;
+    if (!(scene.dt > 0.0) || scene.road.lanes.empty()) continue;
+    const auto [first, last] = scene.step_range();
+    if (last <= first) continue;
+    const double length = static_cast<double>(last - first) * scene.dt;
+    double window = scenes[si].whole_scene ? length : std::min(config.window, length);
+    window = std::floor(window / config.plan_period + 1e-9) * config.plan_period;
+    if (window < config.plan_period - 1e-9) continue;
+    const int window_steps = static_cast<int>(std::lround(window / scene.dt));
+    const int stride_steps = std::max(1, static_cast<int>(std::lround(config.stride / scene.dt)));
+    const bool full = scenes[si].whole_scene || window >= config.window - 1e-9;
+    const detail::RoadFrames frames(scene.road);
+    for (int start = first; start + window_steps <= last; start += scenes[si].whole_scene ? window_steps + 1 : stride_steps) {
+      const int end = start + window_steps;
+      std::vector<const data::RecordedVehicle*> eligible;
+      for (const auto& v : scene.vehicles)
+        if ((!scenes[si].only_ego || v.id == *scenes[si].only_ego) && detail::recorded_throughout(v, start, end))
+          eligible.push_back(&v);
+      std::sort(eligible.begin(), eligible.end(),
+                [](const data::RecordedVehicle* a, const data::RecordedVehicle* b) { return a->id < b->id; });
+      for (const data::RecordedVehicle* v : eligible) {
+        ReplayCase c;
+        c.scene = static_cast<int>(si);
+        c.vehicle = v->id;
+        c.start_step = start;
+        c.end_step = end;
+        c.window = window;
+        c.full_window = full;
+        c.start_lane = recorded_lane_with(frames, scene, *v, start, config.lane_smoothing);
+        c.target_lane = recorded_lane_with(frames, scene, *v, end, config.lane_smoothing);
+        if (c.start_lane < 0 || c.target_lane < 0) continue;
+        c.maneuver = c.start_lane == c.target_lane ? Maneuver::kLaneKeep : Maneuver::kLaneChange;
+        c.id = scenes[si].name + ":v" + std::to_string(v->id) + ":s" + std::to_string(start);
+        out.push_back(std::move(c));
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<ReplayCase> select_cases(const std::vector<ReplayCase>& cases, int per_maneuver, std::uint64_t seed) {
+  if (per_maneuver < 0) return cases;
+  sim::Rng rng(seed);
+  std::vector<std::size_t> chosen;
+  for (const Maneuver m : {Maneuver::kLaneKeep, Maneuver::kLaneChange}) {
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < cases.size(); ++i)
+      if (cases[i].maneuver == m) idx.push_back(i);
+    const std::size_t take = std::min(idx.size(), static_cast<std::size_t>(per_maneuver));
+    if (take < idx.size()) {
+      for (std::size_t k = 0; k < take; ++k) {  // partial Fisher-Yates
+        const std::size_t j = k + static_cast<std::size_t>(rng.below(static_cast<std::uint64_t>(idx.size() - k)));
+        std::swap(idx[k], idx[j]);
+      }
+      idx.resize(take);
+    }
+    chosen.insert(chosen.end(), idx.begin(), idx.end());
+  }
+  std::sort(chosen.begin(), chosen.end());
+  std::vector<ReplayCase> out;
+  out.reserve(chosen.size());
+  for (std::size_t i : chosen) out.push_back(cases[i]);
+  return out;
+}
+
+// ------------------------------------------------------------------ one case
+
+CaseResult run_case(const ReplayScene& rscene, const ReplayCase& replay, const std::string& method,
+                    const PlannerParams& base_params, const OpenLoopConfig& config) {
+  CaseResult R;
+  R.replay = replay;
+  R.scene_name = rscene.name;
+  R.method = method;
+  try {
+    if (const auto bad = config.validate()) {
+      R.error = true;
+      R.error_message = "config." + *bad;
+      return R;
+    }
+    const data::RecordedScene& scene = rscene.scene;
+    int ego_index = -1;
+    for (std::size_t i = 0; i < scene.vehicles.size(); ++i)
+      if (scene.vehicles[i].id == replay.vehicle) ego_index = static_cast<int>(i);
+    if (ego_index < 0) {
+      R.error = true;
+      R.error_message = "vehicle " + std::to_string(replay.vehicle) + " not in the scene";
+      return R;
+    }
+    const data::RecordedVehicle& ego_vehicle = scene.vehicles[static_cast<std::size_t>(ego_index)];
+    if (!detail::recorded_throughout(ego_vehicle, replay.start_step, replay.end_step)) {
+      R.error = true;
+      R.error_message = "vehicle " + std::to_string(replay.vehicle) + " is not recorded over the whole window";
+      return R;
+    }
+    PlannerParams params = base_params;
+    if (config.ego_shape_from_vehicle && ego_vehicle.length > 0.0 && ego_vehicle.width > 0.0) {
+      params.ego_length = ego_vehicle.length;
+      params.ego_width = ego_vehicle.width;
+    }
+    const double brake = config.brake_decel > 0.0 ? config.brake_decel : params.a_s_max;
+    const detail::RoadFrames frames(scene.road);
+    const double dt = scene.dt;
+    const int cycles = static_cast<int>(std::lround(replay.window / config.plan_period));
+    const int per_cycle = static_cast<int>(std::lround(config.plan_period / config.eval_dt));
+    const int comfort_every = static_cast<int>(std::lround(config.comfort_dt / config.eval_dt));
+    const auto step_of = [&](double t) { return static_cast<double>(replay.start_step) + t / dt; };
+
+    sim::BicycleGeometry geometry;
+    geometry.wheelbase = params.wheelbase;
+    geometry.rear_to_centre = std::clamp(0.5 * params.ego_length - params.rear_overhang, 0.0, params.wheelbase);
+
+    const data::RecordedState& s0 = *ego_vehicle.state_at(replay.start_step);
+    CartesianState cur = at_rest_fix(
+        {s0.x, s0.y, s0.orientation, std::max(0.0, s0.velocity), s0.acceleration.value_or(0.0), 0.0});
+    sim::VehicleState bike = vehicle_state(cur);
+
+    Planner planner(params);
+    std::vector<double> speeds, rts, accels;
+    std::vector<double> h_speeds, h_rts, h_accels;
+    std::set<int> seen;
+    std::set<int> human_overlaps;
+    int prev_lane = -1;
+    std::vector<int> given_last;
+
+    const auto sample = [&](double t, const CartesianState& e, bool metrics, int sample_index) -> bool {
+      // --- planner ego
+      const Pose ego{e.x, e.y, e.heading, e.speed, params.ego_length, params.ego_width};
+      const Traffic traffic = traffic_at(scene, ego_index, step_of(t));
+      TrackSample ts{t, e.x, e.y, e.heading, e.speed, e.accel, frames.lane_of({e.x, e.y}), kInf, -1};
+      const FrontInfo f = front_with(frames, ego, traffic.poses, brake);
+      ts.response_time = f.response_time;
+      if (f.exists) ts.front = traffic.ids[static_cast<std::size_t>(f.index)];
+      if (prev_lane >= 0 && ts.lane != prev_lane) ++R.lane_changes;
+      prev_lane = ts.lane;
+      if (metrics) {
+        speeds.push_back(e.speed);
+        rts.push_back(f.response_time);
+        if (sample_index % comfort_every == 0) accels.push_back(e.accel);
+      }
+      // --- human (the recorded vehicle at the same instant)
+      if (const auto hp = detail::pose_at(ego_vehicle, step_of(t))) {
+        const Pose human{hp->x, hp->y, hp->heading, std::max(0.0, hp->speed), ego_vehicle.length, ego_vehicle.width};
+        TrackSample hs{t, hp->x, hp->y, hp->heading, human.speed, hp->accel, frames.lane_of({hp->x, hp->y}), kInf, -1};
+        const FrontInfo hf = front_with(frames, human, traffic.poses, brake);
+        hs.response_time = hf.response_time;
+        if (hf.exists) hs.front = traffic.ids[static_cast<std::size_t>(hf.index)];
+        for (std::size_t i = 0; i < traffic.poses.size(); ++i)
+          if (overlaps(box_of(human), box_of(traffic.poses[i]))) human_overlaps.insert(traffic.ids[i]);
+        if (config.keep_detail) R.human_track.push_back(hs);
+      }
+      if (config.keep_detail) R.ego_track.push_back(ts);
+      // --- collision of the planner ego
+      for (std::size_t i = 0; i < traffic.poses.size(); ++i) {
+        if (!overlaps(box_of(ego), box_of(traffic.poses[i]))) continue;
+        const int id = traffic.ids[i];
+        const bool given = std::find(given_last.begin(), given_last.end(), id) != given_last.end();
+        R.collided = true;
+        R.collision = explain_collision(frames, scene,
+                                        scene.vehicles[static_cast<std::size_t>(traffic.vehicle_index[i])],
+                                        step_of(t), t, ego, traffic.poses[i], given, config.lane_smoothing);
+        return false;
+      }
+      return true;
+    };
+
+    bool alive = true;
+    for (int k = 0; k < cycles && alive; ++k) {
+      const double tk = k * config.plan_period;
+      // --- the planner's input
+      PlanningInput input;
+      input.road = scene.road;
+      input.ego.cartesian = cur;
+      input.ego.lane = -1;
+      input.desired_lane = replay.target_lane;
+      const int ego_lane = frames.lane_of({cur.x, cur.y});
+      std::vector<int> allowed;
+      if (ego_lane >= 0) {
+        allowed.push_back(ego_lane);
+        const Lane& l = frames.lane(ego_lane);
+        if (l.left >= 0) allowed.push_back(l.left);
+        if (l.right >= 0) allowed.push_back(l.right);
+      }
+      const Traffic traffic = traffic_at(scene, ego_index, step_of(tk));
+      std::optional<FrenetPoint> ego_f;
+      if (ego_lane >= 0) ego_f = frames.ref(ego_lane).project({cur.x, cur.y});
+      given_last.clear();
+      for (std::size_t i = 0; i < traffic.poses.size(); ++i) {
+        const Pose& p = traffic.poses[i];
+        bool in_lanes = false;
+        for (int lane : allowed) in_lanes = in_lanes || frames.box_in_lane(lane, box_of(p));
+        if (!in_lanes || !ego_f) continue;
+        const auto fa = frames.ref(ego_lane).project({p.x, p.y});
+        if (!fa || std::fabs(fa->s - ego_f->s) > config.agent_range) continue;
+        Agent a;
+        a.id = traffic.ids[i];
+        a.x = p.x;
+        a.y = p.y;
+        a.heading = p.heading;
+        a.speed = std::max(0.0, p.speed);
+        a.length = p.length;
+        a.width = p.width;
+        a.lane = -1;
+        input.agents.push_back(a);
+        given_last.push_back(a.id);
+        seen.insert(a.id);
+      }
+      const PlanResult result = planner.plan(input);
+      ++R.cycles;
+      CycleLog log;
+      log.time = tk;
+      log.status = static_cast<int>(result.status);
+      log.status_name = to_string(result.status);
+      log.fallback = result.fallback;
+      log.has_trajectory = result.has_trajectory();
+      log.behavior = to_string(result.behavior);
+      log.target_lane = result.target_lane;
+      const LaneBand& current = result.scene.lanes[static_cast<std::size_t>(LaneTag::kCurrent)];
+      log.ego_lane = current.exists ? current.lane_index : -1;
+      log.agents = static_cast<int>(input.agents.size());
+      log.plan_us = result.timing.total_us;
+      log.message = result.message;
+      R.plan_us.push_back(result.timing.total_us);
+      ++R.statuses[log.status_name];
+      if (!result.ok()) ++R.failed_cycles;
+      if (result.fallback) ++R.fallback_cycles;
+      if (!result.has_trajectory()) ++R.no_trajectory_cycles;
+      if (config.keep_detail) R.cycle_log.push_back(log);
+
+      // --- how the ego moves over this period
+      Motion motion;
+      motion.geometry = geometry;
+      if (config.tracking == Tracking::kPerfect) bike = vehicle_state(cur);
+      motion.start = bike;
+      if (!result.has_trajectory()) {
+        motion.kind = Motion::Kind::kBicycle;
+        motion.start = vehicle_state(cur);
+        motion.start.slip = 0.0;
+        motion.accel = -params.a_s_max;
+        motion.steering = 0.0;
+      } else if (config.tracking == Tracking::kPerfect) {
+        motion.kind = Motion::Kind::kPlan;
+        motion.trajectory = &result.trajectory;
+      } else {
+        motion.kind = Motion::Kind::kBicycle;
+        const TrajectoryPoint ff =
+            result.trajectory.at(std::min(config.feedforward_time, result.trajectory.duration()));
+        motion.accel = ff.cartesian_valid ? ff.accel : ff.s_ddot;
+        motion.steering = ff.cartesian_valid ? std::atan(params.wheelbase * ff.curvature) : 0.0;
+      }
+      CartesianState last = cur;
+      for (int m = 0; m < per_cycle; ++m) {
+        const double tau = m * config.eval_dt;
+        const CartesianState e = m == 0 ? cur : motion.at(tau, last);
+        last = e;
+        if (!sample(tk + tau, e, true, k * per_cycle + m)) {
+          alive = false;
+          break;
+        }
+      }
+      if (!alive) break;
+      if (motion.kind == Motion::Kind::kBicycle) {
+        bike = sim::bicycle_step(motion.start, motion.accel, motion.steering, config.plan_period, motion.geometry);
+        cur = at_rest_fix(cartesian_of(bike));
+      } else {
+        cur = at_rest_fix(motion.at(config.plan_period, last));
+      }
+    }
+    if (alive) alive = sample(cycles * config.plan_period, cur, false, cycles * per_cycle);
+
+    // --- the human over the whole window (independent of the planner's collision)
+    for (int j = 0; j < cycles * per_cycle; ++j) {
+      const double t = j * config.eval_dt;
+      const auto hp = detail::pose_at(ego_vehicle, step_of(t));
+      if (!hp) continue;
+      const Pose human{hp->x, hp->y, hp->heading, std::max(0.0, hp->speed), ego_vehicle.length, ego_vehicle.width};
+      const Traffic traffic = traffic_at(scene, ego_index, step_of(t));
+      h_speeds.push_back(human.speed);
+      h_rts.push_back(front_with(frames, human, traffic.poses, brake).response_time);
+      if (j % comfort_every == 0) h_accels.push_back(hp->accel);
+    }
+    // Recorded accelerations missing: differences of the recorded speed.
+    if (!ego_vehicle.states.empty() && !s0.acceleration) {
+      h_accels.clear();
+      for (int j = 0; j < cycles * per_cycle; j += comfort_every) {
+        const auto a = detail::pose_at(ego_vehicle, step_of(j * config.eval_dt));
+        const auto b = detail::pose_at(ego_vehicle, step_of(j * config.eval_dt + config.comfort_dt));
+        if (a && b) h_accels.push_back((b->speed - a->speed) / config.comfort_dt);
+      }
+    }
+
+    finish_metrics(R.planner, speeds, rts, accels, config.comfort_dt, config.risk_response_time, config.eval_dt);
+    finish_metrics(R.human, h_speeds, h_rts, h_accels, config.comfort_dt, config.risk_response_time, config.eval_dt);
+    R.planner.end_lane = frames.lane_of({cur.x, cur.y});
+    if (R.collided && R.collision) {
+      // The end of the planner's drive is the collision.
+      if (!R.ego_track.empty()) R.planner.end_lane = R.ego_track.back().lane;
+    }
+    R.human.end_lane = replay.target_lane;
+    R.human_collisions = static_cast<int>(human_overlaps.size());
+    R.agents_seen.assign(seen.begin(), seen.end());
+    R.planning_failure = R.failed_cycles > 0;
+    R.reached_target = !R.collided && R.planner.end_lane == replay.target_lane;
+    R.failure = R.collided || R.planning_failure;
+    R.success = !R.failure && R.reached_target;
+  } catch (const std::exception& e) {
+    R.error = true;
+    R.error_message = std::string("unexpected error: ") + e.what();
+  }
+  return R;
+}
+
+// ------------------------------------------------------------------ many cases
+
+std::vector<CaseResult> run_open_loop(const std::vector<ReplayScene>& scenes, const std::vector<ReplayCase>& cases,
+                                      const std::vector<std::string>& methods, const OpenLoopConfig& config,
+                                      int threads, std::atomic<long>* progress) {
+  const std::size_t n = cases.size() * methods.size();
+  std::vector<CaseResult> results(n);
+  std::vector<std::optional<PlannerParams>> params;
+  params.reserve(methods.size());
+  for (const auto& m : methods) params.push_back(method_params(m));
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= n) return;
+      const std::size_t mi = i / cases.size();
+      const ReplayCase& c = cases[i % cases.size()];
+      if (!params[mi]) {
+        results[i].replay = c;
+        results[i].method = methods[mi];
+        results[i].error = true;
+        results[i].error_message = "unknown method '" + methods[mi] + "'";
+      } else if (c.scene < 0 || static_cast<std::size_t>(c.scene) >= scenes.size()) {
+        results[i].replay = c;
+        results[i].method = methods[mi];
+        results[i].error = true;
+        results[i].error_message = "scene index out of range";
+      } else {
+        results[i] = run_case(scenes[static_cast<std::size_t>(c.scene)], c, methods[mi], *params[mi], config);
+      }
+      if (progress) progress->fetch_add(1);
+    }
+  };
+  int count = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  count = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(count), std::max<std::size_t>(n, 1)));
+  if (count <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(count));
+    for (int t = 0; t < count; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  return results;
+}
+
+}  // namespace asvp::eval

@@ -1,0 +1,52 @@
+#pragma once
+// Internal helpers of the open-loop replay: lane frames of a road (cached reference lines) and
+// recorded vehicles interpolated in time. Not installed; used by open_loop*.cpp.
+
+#include <optional>
+#include <vector>
+
+#include "asvp/data/commonroad.hpp"
+#include "asvp/eval/open_loop.hpp"
+#include "asvp/frenet.hpp"
+#include "asvp/road.hpp"
+
+namespace asvp::eval::detail {
+
+/// Reference lines of every lane of a road, built once.
+class RoadFrames {
+public:
+  explicit RoadFrames(const Road& road);
+
+  [[nodiscard]] std::size_t size() const { return refs_.size(); }
+  [[nodiscard]] const ReferenceLine& ref(int lane) const { return refs_[static_cast<std::size_t>(lane)]; }
+  [[nodiscard]] const Lane& lane(int lane) const { return road_->lanes[static_cast<std::size_t>(lane)]; }
+  /// Width of a lane at arc length s (the width of the nearest centre-line vertex) [m].
+  [[nodiscard]] double width(int lane, double s) const;
+  /// Lane of a point: nearest centre line among the lanes containing it, else the nearest.
+  [[nodiscard]] int lane_of(Vec2 p) const;
+  /// True when the footprint overlaps lane `lane` laterally (and lies along its length).
+  [[nodiscard]] bool box_in_lane(int lane, const OrientedBox& box) const;
+  /// Heading of a lane's reference line at s [rad].
+  [[nodiscard]] double heading(int lane, double s) const { return ref(lane).at(s).heading; }
+
+private:
+  const Road* road_;
+  std::vector<ReferenceLine> refs_;
+};
+
+/// A recorded vehicle at a (fractional) step: linear interpolation between two consecutive
+/// recorded steps (the shortest way round for the orientation); nullopt when the vehicle is
+/// not recorded at both neighbouring steps.
+struct RecordedPose {
+  double x = 0.0, y = 0.0, heading = 0.0, speed = 0.0, accel = 0.0;
+  bool has_accel = false;
+};
+[[nodiscard]] std::optional<RecordedPose> pose_at(const data::RecordedVehicle& v, double step);
+
+/// Index of the first state at or after `step` (states are sorted by step).
+[[nodiscard]] std::size_t lower_state(const data::RecordedVehicle& v, int step);
+
+/// True when the vehicle is recorded at every step of [first, last].
+[[nodiscard]] bool recorded_throughout(const data::RecordedVehicle& v, int first, int last);
+
+}  // namespace asvp::eval::detail

@@ -1,0 +1,446 @@
+/// @file open_loop_output.cpp
+/// Tables (text, Markdown, CSV), per-case CSV and JSON of the open-loop replay.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "asvp/eval/open_loop.hpp"
+#include "open_loop_geometry.hpp"
+
+namespace asvp::eval {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string pct(double v) { return fmt("%.1f%%", 100.0 * v); }
+
+/// A finite number, or null.
+Json num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+struct Pool {
+  long samples = 0, risky = 0, comfort = 0;
+  double speed_sum = 0.0, acc2 = 0.0, jerk2 = 0.0, acc_max = 0.0, jerk_max = 0.0;
+  void add(const DriverMetrics& m) {
+    samples += m.samples;
+    risky += m.risky_samples;
+    speed_sum += m.mean_speed * m.samples;
+    comfort += m.comfort_samples;
+    acc2 += m.accel.rms * m.accel.rms * m.comfort_samples;
+    const int jn = std::max(0, m.comfort_samples - 1);
+    jerk2 += m.jerk.rms * m.jerk.rms * jn;
+    acc_max = std::max(acc_max, m.accel.max_abs);
+    jerk_max = std::max(jerk_max, m.jerk.max_abs);
+  }
+};
+
+void finish(GroupSummary& g, const Pool& p, long jerk_n) {
+  g.risk = p.samples > 0 ? static_cast<double>(p.risky) / static_cast<double>(p.samples) : 0.0;
+  g.efficiency = p.samples > 0 ? p.speed_sum / static_cast<double>(p.samples) : 0.0;
+  g.accel.rms = p.comfort > 0 ? std::sqrt(p.acc2 / static_cast<double>(p.comfort)) : 0.0;
+  g.accel.max_abs = p.acc_max;
+  g.jerk.rms = jerk_n > 0 ? std::sqrt(p.jerk2 / static_cast<double>(jerk_n)) : 0.0;
+  g.jerk.max_abs = p.jerk_max;
+}
+
+const GroupSummary* find_row(const std::vector<GroupSummary>& rows, const std::string& method, Maneuver m) {
+  for (const auto& r : rows)
+    if (r.method == method && r.maneuver == m) return &r;
+  return nullptr;
+}
+
+std::vector<std::string> row_methods(const std::vector<GroupSummary>& rows) {
+  std::vector<std::string> out;
+  for (const auto& r : rows)
+    if (r.method != "human" && std::find(out.begin(), out.end(), r.method) == out.end()) out.push_back(r.method);
+  out.push_back("human");
+  return out;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+Json track_json(const std::vector<TrackSample>& track) {
+  Json a = Json::array();
+  for (const TrackSample& s : track)
+    a.push_back(Json::array({s.t, s.x, s.y, s.heading, s.speed, s.accel, s.lane, num(s.response_time), s.front}));
+  return a;
+}
+
+Json metrics_json(const DriverMetrics& m) {
+  Json j;
+  j["samples"] = m.samples;
+  j["risky_samples"] = m.risky_samples;
+  j["risk"] = m.risk;
+  j["mean_speed"] = m.mean_speed;
+  j["duration"] = m.duration;
+  j["min_response_time"] = num(m.min_response_time);
+  j["accel_rms"] = m.accel.rms;
+  j["accel_max"] = m.accel.max_abs;
+  j["jerk_rms"] = m.jerk.rms;
+  j["jerk_max"] = m.jerk.max_abs;
+  j["end_lane"] = m.end_lane;
+  return j;
+}
+
+void write_file(const std::filesystem::path& p, const std::string& text, std::vector<std::string>& written) {
+  std::ofstream f(p, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot write " + p.string());
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + p.string());
+  written.push_back(p.string());
+}
+
+}  // namespace
+
+std::vector<GroupSummary> summarize(const std::vector<CaseResult>& results) {
+  std::vector<std::string> methods;
+  for (const auto& r : results)
+    if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
+  std::vector<GroupSummary> rows;
+  for (const auto& method : methods) {
+    for (const Maneuver m : {Maneuver::kLaneKeep, Maneuver::kLaneChange}) {
+      GroupSummary g;
+      g.method = method;
+      g.maneuver = m;
+      Pool pool;
+      long jerk_n = 0;
+      std::vector<double> ms;
+      for (const auto& r : results) {
+        if (r.method != method || r.replay.maneuver != m || r.error) continue;
+        ++g.cases;
+        if (r.replay.full_window) ++g.full_window_cases;
+        g.successes += r.success ? 1 : 0;
+        g.failures += r.failure ? 1 : 0;
+        g.collisions += r.collided ? 1 : 0;
+        g.planning_failures += r.planning_failure ? 1 : 0;
+        g.missed_target += (!r.failure && !r.reached_target) ? 1 : 0;
+        g.success_fallback_tolerant += (!r.collided && r.reached_target) ? 1 : 0;
+        pool.add(r.planner);
+        jerk_n += std::max(0, r.planner.comfort_samples - 1);
+        for (double us : r.plan_us) ms.push_back(us / 1000.0);
+      }
+      g.success = g.cases > 0 ? static_cast<double>(g.successes) / g.cases : 0.0;
+      g.failure = g.cases > 0 ? static_cast<double>(g.failures) / g.cases : 0.0;
+      finish(g, pool, jerk_n);
+      g.plan_ms = quantiles(ms);
+      rows.push_back(g);
+    }
+  }
+  if (!methods.empty()) {
+    for (const Maneuver m : {Maneuver::kLaneKeep, Maneuver::kLaneChange}) {
+      GroupSummary g;
+      g.method = "human";
+      g.maneuver = m;
+      Pool pool;
+      long jerk_n = 0;
+      for (const auto& r : results) {
+        if (r.method != methods.front() || r.replay.maneuver != m || r.error) continue;
+        ++g.cases;
+        if (r.replay.full_window) ++g.full_window_cases;
+        g.collisions += r.human_collisions > 0 ? 1 : 0;
+        pool.add(r.human);
+        jerk_n += std::max(0, r.human.comfort_samples - 1);
+      }
+      finish(g, pool, jerk_n);
+      rows.push_back(g);
+    }
+  }
+  return rows;
+}
+
+std::string table_text(const std::vector<GroupSummary>& rows) {
+  std::string out;
+  char buf[512];
+  const GroupSummary* lk0 = nullptr;
+  const GroupSummary* lc0 = nullptr;
+  for (const auto& r : rows) {
+    if (!lk0 && r.maneuver == Maneuver::kLaneKeep) lk0 = &r;
+    if (!lc0 && r.maneuver == Maneuver::kLaneChange) lc0 = &r;
+  }
+  std::snprintf(buf, sizeof buf, "%-14s %-36s %-36s\n", "", ("Lane keeping (" + std::to_string(lk0 ? lk0->cases : 0) + " cases)").c_str(),
+                ("Lane change (" + std::to_string(lc0 ? lc0->cases : 0) + " cases)").c_str());
+  out += buf;
+  std::snprintf(buf, sizeof buf, "%-14s %8s %8s %8s %8s   %8s %8s %8s %8s\n", "Method", "Succ.", "Fail", "Risk", "Effi.",
+                "Succ.", "Fail", "Risk", "Effi.");
+  out += buf;
+  for (const auto& method : row_methods(rows)) {
+    const GroupSummary* lk = find_row(rows, method, Maneuver::kLaneKeep);
+    const GroupSummary* lc = find_row(rows, method, Maneuver::kLaneChange);
+    const bool human = method == "human";
+    const auto cells = [&](const GroupSummary* g) {
+      if (!g || g->cases == 0) return std::string("       -        -        -        -");
+      char c[128];
+      std::snprintf(c, sizeof c, "%8s %8s %8s %8.2f", human ? "-" : pct(g->success).c_str(),
+                    human ? "-" : pct(g->failure).c_str(), pct(g->risk).c_str(), g->efficiency);
+      return std::string(c);
+    };
+    std::snprintf(buf, sizeof buf, "%-14s %s   %s\n", human ? "Human" : method.c_str(), cells(lk).c_str(), cells(lc).c_str());
+    out += buf;
+  }
+  return out;
+}
+
+std::string table_markdown(const std::vector<GroupSummary>& rows) {
+  std::string out;
+  const GroupSummary* lk0 = nullptr;
+  const GroupSummary* lc0 = nullptr;
+  for (const auto& r : rows) {
+    if (!lk0 && r.maneuver == Maneuver::kLaneKeep) lk0 = &r;
+    if (!lc0 && r.maneuver == Maneuver::kLaneChange) lc0 = &r;
+  }
+  out += "| Method | LK Succ. | LK Fail | LK Risk | LK Effi. (m/s) | LC Succ. | LC Fail | LC Risk | LC Effi. (m/s) |\n";
+  out += "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& method : row_methods(rows)) {
+    const bool human = method == "human";
+    out += "| " + std::string(human ? "Human" : method) + " |";
+    for (const Maneuver m : {Maneuver::kLaneKeep, Maneuver::kLaneChange}) {
+      const GroupSummary* g = find_row(rows, method, m);
+      if (!g || g->cases == 0) {
+        out += " - | - | - | - |";
+        continue;
+      }
+      out += " " + (human ? std::string("-") : pct(g->success)) + " | " + (human ? std::string("-") : pct(g->failure)) +
+             " | " + pct(g->risk) + " | " + fmt("%.2f", g->efficiency) + " |";
+    }
+    out += "\n";
+  }
+  out += "\nCases: " + std::to_string(lk0 ? lk0->cases : 0) + " lane keeping (" +
+         std::to_string(lk0 ? lk0->full_window_cases : 0) + " with the full window), " +
+         std::to_string(lc0 ? lc0->cases : 0) + " lane change (" + std::to_string(lc0 ? lc0->full_window_cases : 0) +
+         " with the full window); the other cases use the scene's whole length.\n\n";
+  out += "| Method | Maneuver | cases | collisions | planning failures | missed target | success (fallbacks tolerated) | "
+         "accel RMS / max (m/s^2) | jerk RMS / max (m/s^3) |\n";
+  out += "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& g : rows) {
+    const bool human = g.method == "human";
+    out += "| " + std::string(human ? "Human" : g.method) + " | " + to_string(g.maneuver) + " | " + std::to_string(g.cases) +
+           " | " + std::to_string(g.collisions) + (human ? " (recorded overlaps)" : "") + " | " +
+           (human ? std::string("-") : std::to_string(g.planning_failures)) + " | " +
+           (human ? std::string("-") : std::to_string(g.missed_target)) + " | " +
+           (human ? std::string("-") : pct(g.cases ? static_cast<double>(g.success_fallback_tolerant) / g.cases : 0.0)) +
+           " | " + fmt("%.2f", g.accel.rms) + " / " + fmt("%.2f", g.accel.max_abs) + " | " + fmt("%.2f", g.jerk.rms) +
+           " / " + fmt("%.2f", g.jerk.max_abs) + " |\n";
+  }
+  return out;
+}
+
+std::string table_csv(const std::vector<GroupSummary>& rows) {
+  std::string out =
+      "method,maneuver,cases,success,failure,risk,efficiency,successes,failures,collisions,planning_failures,"
+      "missed_target,success_fallback_tolerant,full_window_cases,accel_rms,accel_max,jerk_rms,jerk_max\n";
+  for (const auto& g : rows) {
+    const bool human = g.method == "human";
+    out += csv_field(g.method) + "," + to_string(g.maneuver) + "," + std::to_string(g.cases) + "," +
+           (human ? "" : fmt("%.6f", g.success)) + "," + (human ? "" : fmt("%.6f", g.failure)) + "," +
+           fmt("%.6f", g.risk) + "," + fmt("%.6f", g.efficiency) + "," + (human ? "" : std::to_string(g.successes)) + "," +
+           (human ? "" : std::to_string(g.failures)) + "," + std::to_string(g.collisions) + "," +
+           (human ? "" : std::to_string(g.planning_failures)) + "," + (human ? "" : std::to_string(g.missed_target)) + "," +
+           (human ? "" : std::to_string(g.success_fallback_tolerant)) + "," + std::to_string(g.full_window_cases) + "," +
+           fmt("%.6f", g.accel.rms) + "," + fmt("%.6f", g.accel.max_abs) + "," + fmt("%.6f", g.jerk.rms) + "," +
+           fmt("%.6f", g.jerk.max_abs) + "\n";
+  }
+  return out;
+}
+
+std::string cases_csv(const std::vector<CaseResult>& results) {
+  std::string out =
+      "case,method,scene,vehicle,start_step,window,full_window,maneuver,start_lane,target_lane,end_lane,success,failure,"
+      "collision,planning_failure,reached_target,cycles,failed_cycles,fallback_cycles,no_trajectory_cycles,risk,"
+      "efficiency,human_risk,human_efficiency,accel_rms,jerk_rms,human_accel_rms,human_jerk_rms,collision_time,"
+      "collision_other,collision_position,collision_blame,collision_explanation,human_overlaps,error\n";
+  for (const auto& r : results) {
+    const auto b = [](bool v) { return std::string(v ? "1" : "0"); };
+    out += csv_field(r.replay.id) + "," + csv_field(r.method) + "," + csv_field(r.scene_name) + "," +
+           std::to_string(r.replay.vehicle) + "," + std::to_string(r.replay.start_step) + "," + fmt("%.2f", r.replay.window) +
+           "," + b(r.replay.full_window) + "," + to_string(r.replay.maneuver) + "," + std::to_string(r.replay.start_lane) +
+           "," + std::to_string(r.replay.target_lane) + "," + std::to_string(r.planner.end_lane) + "," + b(r.success) + "," +
+           b(r.failure) + "," + b(r.collided) + "," + b(r.planning_failure) + "," + b(r.reached_target) + "," +
+           std::to_string(r.cycles) + "," + std::to_string(r.failed_cycles) + "," + std::to_string(r.fallback_cycles) + "," +
+           std::to_string(r.no_trajectory_cycles) + "," + fmt("%.6f", r.planner.risk) + "," +
+           fmt("%.6f", r.planner.mean_speed) + "," + fmt("%.6f", r.human.risk) + "," + fmt("%.6f", r.human.mean_speed) +
+           "," + fmt("%.6f", r.planner.accel.rms) + "," + fmt("%.6f", r.planner.jerk.rms) + "," +
+           fmt("%.6f", r.human.accel.rms) + "," + fmt("%.6f", r.human.jerk.rms) + ",";
+    if (r.collision) {
+      out += fmt("%.2f", r.collision->time) + "," + std::to_string(r.collision->other) + "," + r.collision->position + "," +
+             r.collision->blame + "," + csv_field(r.collision->explanation);
+    } else {
+      out += ",,,,";
+    }
+    out += "," + std::to_string(r.human_collisions) + "," + csv_field(r.error_message) + "\n";
+  }
+  return out;
+}
+
+std::string timings_csv(const std::vector<CaseResult>& results) {
+  std::string out = "case,method,cycles,plan_ms_mean,plan_ms_max\n";
+  for (const auto& r : results) {
+    double sum = 0.0;
+    double mx = 0.0;
+    for (double us : r.plan_us) {
+      sum += us;
+      mx = std::max(mx, us);
+    }
+    const double mean = r.plan_us.empty() ? 0.0 : sum / static_cast<double>(r.plan_us.size());
+    out += csv_field(r.replay.id) + "," + csv_field(r.method) + "," + std::to_string(r.plan_us.size()) + "," +
+           fmt("%.3f", mean / 1000.0) + "," + fmt("%.3f", mx / 1000.0) + "\n";
+  }
+  return out;
+}
+
+std::string case_file_stem(const CaseResult& result) {
+  std::string s = result.method + "_" + result.replay.id;
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '_';
+  return s;
+}
+
+std::string case_json(const CaseResult& r, const ReplayScene& scene, const OpenLoopConfig& config) {
+  try {
+    Json j;
+    j["case"] = r.replay.id;
+    j["method"] = r.method;
+    j["scene"] = r.scene_name;
+    j["vehicle"] = r.replay.vehicle;
+    j["start_step"] = r.replay.start_step;
+    j["end_step"] = r.replay.end_step;
+    j["dt"] = scene.scene.dt;
+    j["window"] = r.replay.window;
+    j["full_window"] = r.replay.full_window;
+    j["maneuver"] = to_string(r.replay.maneuver);
+    j["start_lane"] = r.replay.start_lane;
+    j["target_lane"] = r.replay.target_lane;
+    j["tracking"] = to_string(config.tracking);
+    j["error"] = r.error ? Json(r.error_message) : Json(nullptr);
+    Json o;
+    o["success"] = r.success;
+    o["failure"] = r.failure;
+    o["collision"] = r.collided;
+    o["planning_failure"] = r.planning_failure;
+    o["reached_target"] = r.reached_target;
+    o["cycles"] = r.cycles;
+    o["failed_cycles"] = r.failed_cycles;
+    o["fallback_cycles"] = r.fallback_cycles;
+    o["no_trajectory_cycles"] = r.no_trajectory_cycles;
+    o["lane_changes"] = r.lane_changes;
+    o["human_overlaps"] = r.human_collisions;
+    j["outcome"] = o;
+    if (r.collision) {
+      const CaseCollision& c = *r.collision;
+      Json cj;
+      cj["time"] = c.time;
+      cj["other"] = c.other;
+      cj["position"] = c.position;
+      cj["ds"] = c.ds;
+      cj["dd"] = c.dd;
+      cj["ego_speed"] = c.ego_speed;
+      cj["other_speed"] = c.other_speed;
+      cj["ego_lateral_speed"] = c.ego_lateral_speed;
+      cj["other_lateral_speed"] = c.other_lateral_speed;
+      cj["other_given_to_planner"] = c.other_given;
+      cj["other_changing_lane"] = c.other_changing_lane;
+      cj["blame"] = c.blame;
+      cj["explanation"] = c.explanation;
+      j["collision"] = cj;
+    } else {
+      j["collision"] = nullptr;
+    }
+    j["planner"] = metrics_json(r.planner);
+    j["human"] = metrics_json(r.human);
+    Json cycles = Json::array();
+    for (const CycleLog& c : r.cycle_log) {
+      Json cj;
+      cj["t"] = c.time;
+      cj["status"] = c.status_name;
+      cj["fallback"] = c.fallback;
+      cj["has_trajectory"] = c.has_trajectory;
+      cj["behavior"] = c.behavior;
+      cj["target_lane"] = c.target_lane;
+      cj["ego_lane"] = c.ego_lane;
+      cj["agents"] = c.agents;
+      cj["message"] = c.message;
+      cycles.push_back(cj);
+    }
+    j["cycles"] = cycles;
+    j["track_columns"] = Json::array({"t", "x", "y", "heading", "speed", "accel", "lane", "response_time", "front_id"});
+    j["ego_track"] = track_json(r.ego_track);
+    j["human_track"] = track_json(r.human_track);
+    // The agents the planner saw, as recorded at the planning instants (for viewing).
+    Json agents = Json::array();
+    const data::RecordedScene& sc = scene.scene;
+    const int cycles_n = static_cast<int>(std::lround(r.replay.window / config.plan_period));
+    for (int id : r.agents_seen) {
+      for (const auto& v : sc.vehicles) {
+        if (v.id != id) continue;
+        Json aj;
+        aj["id"] = v.id;
+        aj["type"] = v.type;
+        aj["length"] = v.length;
+        aj["width"] = v.width;
+        Json states = Json::array();
+        for (int k = 0; k <= cycles_n; ++k) {
+          const double t = k * config.plan_period;
+          const auto p = detail::pose_at(v, static_cast<double>(r.replay.start_step) + t / sc.dt);
+          if (!p) continue;
+          states.push_back(Json::array({t, p->x, p->y, p->heading, p->speed}));
+        }
+        aj["states"] = states;
+        agents.push_back(aj);
+      }
+    }
+    j["agent_columns"] = Json::array({"t", "x", "y", "heading", "speed"});
+    j["agents"] = agents;
+    return j.dump(1);
+  } catch (const std::exception& e) {
+    return std::string("{\"error\": \"") + e.what() + "\"}";
+  }
+}
+
+std::vector<std::string> write_open_loop_outputs(const std::string& dir, const std::vector<ReplayScene>& scenes,
+                                                 const std::vector<CaseResult>& results, const OpenLoopConfig& config,
+                                                 bool per_case_json) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> written;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + dir + ": " + ec.message());
+  const auto rows = summarize(results);
+  write_file(fs::path(dir) / "table.md", table_markdown(rows), written);
+  write_file(fs::path(dir) / "table.csv", table_csv(rows), written);
+  write_file(fs::path(dir) / "cases.csv", cases_csv(results), written);
+  write_file(fs::path(dir) / "timings.csv", timings_csv(results), written);
+  if (per_case_json) {
+    const fs::path cdir = fs::path(dir) / "cases";
+    fs::create_directories(cdir, ec);
+    if (ec) throw std::runtime_error("cannot create " + cdir.string() + ": " + ec.message());
+    for (const auto& r : results) {
+      if (r.replay.scene < 0 || static_cast<std::size_t>(r.replay.scene) >= scenes.size()) continue;
+      write_file(cdir / (case_file_stem(r) + ".json"),
+                 case_json(r, scenes[static_cast<std::size_t>(r.replay.scene)], config) + "\n", written);
+    }
+  }
+  return written;
+}
+
+}  // namespace asvp::eval

@@ -1,0 +1,643 @@
+/// @file active_set.cpp
+/// Dense Goldfarb-Idnani dual active-set QP solver.
+///
+/// Notation (Goldfarb & Idnani 1983): minimise 0.5 x'Hx + g'x s.t. a_i'x = b_i (equalities),
+/// a_i'x >= b_i (inequalities). H = L L'. Invariants for the q active normals N:
+///   J = L^{-T} Q,  J' N = [R; 0],  R upper triangular (q x q),  J J' = H^{-1}.
+/// For a violated constraint p with normal a: d = J'a, the primal direction z = J2 d2
+/// (J2, d2 = the trailing n - q columns / entries), the dual direction r = R^{-1} d1; the
+/// full step t2 = -s_p / (z'a) = -s_p / |d2|^2 makes p active, the partial step t1 =
+/// min u_j / r_j (r_j > 0, inequality j active) removes the blocking constraint. z = 0 and
+/// no blocking constraint means the dual is unbounded: the problem is infeasible.
+
+#include "qp/active_set.hpp"
+
+#include <Eigen/Jacobi>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace asvp::detail {
+
+namespace {
+
+using Eigen::Index;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Relative size of round-off in a'x - b: a violation below kViolationRel * (|b| + |a|_1 |x|_inf)
+/// is not one.
+constexpr double kViolationRel = 1e-12;
+/// A new normal whose component outside the active span is below this fraction of its length
+/// (in the H^{-1} metric) counts as linearly dependent on the active constraints.
+constexpr double kDependentRel = 1e-10;
+/// A dependent constraint violated by at most this fraction of the feasibility tolerance is
+/// treated as satisfied (round-off) rather than as a proof of infeasibility.
+constexpr double kIgnoreFraction = 1e-2;
+/// A Farkas certificate of infeasibility counts when its gap exceeds this fraction of the size
+/// of the terms that cancel in it.
+constexpr double kCertificateRel = 1e-9;
+/// The final optimality check: reduced gradient and negative multipliers below this fraction
+/// of the gradient / multiplier size.
+constexpr double kOptimalityRel = 1e-6;
+
+}  // namespace
+
+QpSolution ActiveSetSolver::solve(const QpProblem& problem) {
+  QpSolution out;
+  try {
+    if (!problem.check().empty()) {
+      out.status = QpStatus::kInvalidProblem;
+      return out;
+    }
+    out.status = run(problem, out);
+    if (out.status != QpStatus::kSolved) {
+      out.x.resize(0);
+      out.objective = 0.0;
+    }
+  } catch (...) {
+    out = QpSolution{};
+    out.status = QpStatus::kNumericalError;
+  }
+  return out;
+}
+
+void ActiveSetSolver::load_constraints(const QpProblem& p) {
+  const Index n = n_;
+  const Index m_eq_rows = p.eq_matrix.rows();
+  const Index m_in_rows = p.in_matrix.rows();
+  const Index rows = m_eq_rows + m_in_rows;
+
+  // Sparse copy of the rows (equality rows first): one column-major pass into a column-wise
+  // list, then regrouped by row.
+  row_start_.assign(static_cast<std::size_t>(rows) + 1, 0);
+  csc_row_.resize(static_cast<std::size_t>(rows * n));
+  csc_value_.resize(static_cast<std::size_t>(rows * n));
+  csc_start_.resize(static_cast<std::size_t>(n) + 1);
+  std::size_t fill = 0;
+  int* out_row = csc_row_.data();
+  double* out_value = csc_value_.data();
+  for (Index j = 0; j < n; ++j) {
+    csc_start_[static_cast<std::size_t>(j)] = static_cast<int>(fill);
+    // Written unconditionally, kept when non-zero (no unpredictable branch).
+    const double* col_eq = p.eq_matrix.data() + j * m_eq_rows;
+    for (Index i = 0; i < m_eq_rows; ++i) {
+      out_row[fill] = static_cast<int>(i);
+      out_value[fill] = col_eq[i];
+      fill += col_eq[i] != 0.0 ? 1U : 0U;
+    }
+    const double* col_in = p.in_matrix.data() + j * m_in_rows;
+    for (Index i = 0; i < m_in_rows; ++i) {
+      out_row[fill] = static_cast<int>(m_eq_rows + i);
+      out_value[fill] = col_in[i];
+      fill += col_in[i] != 0.0 ? 1U : 0U;
+    }
+  }
+  csc_start_[static_cast<std::size_t>(n)] = static_cast<int>(fill);
+  for (std::size_t k = 0; k < fill; ++k) {
+    ++row_start_[static_cast<std::size_t>(csc_row_[k]) + 1];
+  }
+  for (std::size_t r = 0; r < static_cast<std::size_t>(rows); ++r) {
+    row_start_[r + 1] += row_start_[r];
+  }
+  const std::size_t nnz = fill;
+  row_index_.resize(nnz);
+  row_value_.resize(nnz);
+  row_fill_.assign(row_start_.begin(), row_start_.end() - 1);
+  for (Index j = 0; j < n; ++j) {
+    const auto end = static_cast<std::size_t>(csc_start_[static_cast<std::size_t>(j) + 1]);
+    for (auto k = static_cast<std::size_t>(csc_start_[static_cast<std::size_t>(j)]); k < end;
+         ++k) {
+      const auto at = static_cast<std::size_t>(row_fill_[static_cast<std::size_t>(csc_row_[k])]++);
+      row_index_[at] = static_cast<int>(j);
+      row_value_[at] = csc_value_[k];
+    }
+  }
+
+  // Constraints.
+  Index m_e = m_eq_rows;
+  Index m_i = 0;
+  for (Index i = 0; i < m_in_rows; ++i) {
+    const double lo = p.in_lower(i);
+    const double up = p.in_upper(i);
+    if (lo == up) {
+      ++m_e;
+    } else {
+      m_i += (lo > -kInf ? 1 : 0) + (up < kInf ? 1 : 0);
+    }
+  }
+  m_e_ = m_e;
+  m_i_ = m_i;
+  const Index m = m_e + m_i;
+  con_row_.resize(static_cast<std::size_t>(m));
+  con_sign_.resize(static_cast<std::size_t>(m));
+  con_rhs_.resize(m);
+  con_norm1_.resize(m);
+  con_inv_norm2_.resize(m);
+  scan_.clear();
+  Index c = 0;
+  auto append = [&](Index row, double sign, double b) {
+    const auto cs = static_cast<std::size_t>(c);
+    con_row_[cs] = static_cast<int>(row);
+    con_sign_[cs] = sign;
+    con_rhs_(c) = sign * b;
+    double n1 = 0.0;
+    double n2 = 0.0;
+    const auto end = static_cast<std::size_t>(row_start_[static_cast<std::size_t>(row) + 1]);
+    for (auto k = static_cast<std::size_t>(row_start_[static_cast<std::size_t>(row)]); k < end;
+         ++k) {
+      n1 += std::abs(row_value_[k]);
+      n2 += row_value_[k] * row_value_[k];
+    }
+    con_norm1_(c) = n1;
+    con_inv_norm2_(c) = n2 > 0.0 ? 1.0 / std::sqrt(n2) : 0.0;
+    return static_cast<int>(c++);
+  };
+  // Equalities (the rows with lower == upper among them), then the inequalities.
+  for (Index i = 0; i < m_eq_rows; ++i) {
+    append(i, 1.0, p.eq_rhs(i));
+  }
+  for (Index i = 0; i < m_in_rows; ++i) {
+    if (p.in_lower(i) == p.in_upper(i)) {
+      append(m_eq_rows + i, 1.0, p.in_lower(i));
+    }
+  }
+  for (Index i = 0; i < m_in_rows; ++i) {
+    const double lo = p.in_lower(i);
+    const double up = p.in_upper(i);
+    if (lo == up || (lo == -kInf && up == kInf)) {
+      continue;
+    }
+    const int c_lo = lo > -kInf ? append(m_eq_rows + i, 1.0, lo) : -1;
+    const int c_up = up < kInf ? append(m_eq_rows + i, -1.0, up) : -1;
+    scan_.push_back({static_cast<int>(m_eq_rows + i), c_lo, c_up});
+  }
+  in_state_.assign(static_cast<std::size_t>(m_i), kInactive);
+}
+
+double ActiveSetSolver::dot_row(Index r, const Eigen::VectorXd& v) const {
+  const auto begin = static_cast<std::size_t>(row_start_[static_cast<std::size_t>(r)]);
+  const auto end = static_cast<std::size_t>(row_start_[static_cast<std::size_t>(r) + 1]);
+  const double* val = row_value_.data();
+  const int* idx = row_index_.data();
+  const double* x = v.data();
+  double sum = 0.0;
+  for (std::size_t k = begin; k < end; ++k) {
+    sum += val[k] * x[idx[k]];
+  }
+  return sum;
+}
+
+double ActiveSetSolver::dot_normal(Index c, const Eigen::VectorXd& v) const {
+  const auto cs = static_cast<std::size_t>(c);
+  return con_sign_[cs] * dot_row(con_row_[cs], v);
+}
+
+void ActiveSetSolver::compute_d(Index c) {
+  const auto cs = static_cast<std::size_t>(c);
+  const auto r = static_cast<std::size_t>(con_row_[cs]);
+  const double sign = con_sign_[cs];
+  d_.setZero();
+  const auto end = static_cast<std::size_t>(row_start_[r + 1]);
+  for (auto k = static_cast<std::size_t>(row_start_[r]); k < end; ++k) {
+    d_.noalias() += (sign * row_value_[k]) * j_.row(row_index_[k]).transpose();
+  }
+}
+
+bool ActiveSetSolver::factorize(const Eigen::MatrixXd& hessian) {
+  const Index n = n_;
+  hsym_ = hessian;
+  hsym_ += hessian.transpose();
+  hsym_ *= 0.5;
+  first_.resize(static_cast<std::size_t>(n));
+  for (Index i = 0; i < n; ++i) {
+    Index f = i;
+    for (Index j = 0; j < i; ++j) {
+      if (hsym_(j, i) != 0.0) {  // column i of the upper triangle = row i of the lower one
+        f = j;
+        break;
+      }
+    }
+    first_[static_cast<std::size_t>(i)] = f;
+  }
+  // Row-oriented Cholesky: L(i,j) = (H(i,j) - sum_k L(i,k) L(j,k)) / L(j,j); the envelope of
+  // L is that of H.
+  l_.resize(n, n);
+  double max_pivot = 0.0;
+  double min_pivot = kInf;
+  for (Index i = 0; i < n; ++i) {
+    const Index fi = first_[static_cast<std::size_t>(i)];
+    for (Index j = fi; j <= i; ++j) {
+      const Index f = std::max(fi, first_[static_cast<std::size_t>(j)]);
+      double sum = hsym_(j, i);
+      if (j > f) {
+        sum -= l_.row(i).segment(f, j - f).dot(l_.row(j).segment(f, j - f));
+      }
+      if (j < i) {
+        l_(i, j) = sum / l_(j, j);
+      } else {
+        if (!(sum > 0.0) || !std::isfinite(sum)) {
+          return false;  // not positive definite
+        }
+        const double pivot = std::sqrt(sum);
+        l_(i, i) = pivot;
+        max_pivot = std::max(max_pivot, pivot);
+        min_pivot = std::min(min_pivot, pivot);
+      }
+    }
+  }
+  // A pivot that is tiny against the largest makes J meaningless.
+  if (!(min_pivot > 1e-10 * max_pivot)) {
+    return false;
+  }
+  // J = L^{-T}: column i of J is row i of L^{-1}:
+  //   J(:, i) = (e_i - sum_{k=first_i}^{i-1} L(i,k) J(:, k)) / L(i,i),  J(:, k) zero below k.
+  j_.setZero(n, n);
+  for (Index i = 0; i < n; ++i) {
+    auto col = j_.col(i);
+    for (Index k = first_[static_cast<std::size_t>(i)]; k < i; ++k) {
+      const double lik = l_(i, k);
+      if (lik != 0.0) {
+        col.head(k + 1).noalias() -= lik * j_.col(k).head(k + 1);
+      }
+    }
+    col(i) = 1.0;
+    col.head(i + 1) /= l_(i, i);
+  }
+  return true;
+}
+
+void ActiveSetSolver::refine() {
+  const Index q = q_;
+  if (q == 0) {
+    return;
+  }
+  // Residuals of the active constraints, then x += J1 R^{-T} res (N'J1 = R', so the active
+  // constraints hold afterwards; the correction is the smallest in the H metric).
+  for (Index j = 0; j < q; ++j) {
+    const Index c = active_[static_cast<std::size_t>(j)];
+    z_(j) = con_rhs_(c) - dot_normal(c, x_);
+  }
+  r_.topLeftCorner(q, q).triangularView<Eigen::Upper>().transpose().solveInPlace(z_.head(q));
+  x_.noalias() += j_.leftCols(q) * z_.head(q);
+}
+
+bool ActiveSetSolver::optimality_holds() {
+  const Index n = n_;
+  const Index q = q_;
+  // y = J'(Hx + g): its trailing part is the reduced gradient (zero at a stationary point),
+  // R^{-1} times its leading part the multipliers (>= 0 on the inequalities).
+  work_.noalias() = hsym_ * x_;
+  z_.noalias() = j_.transpose() * work_;  // J'Hx
+  d_.noalias() = j_.transpose() * gradient_copy_;
+  const double scale = std::max({z_.lpNorm<Eigen::Infinity>(), d_.lpNorm<Eigen::Infinity>(), 1e-300});
+  d_ += z_;
+  if (n > q && !(d_.tail(n - q).lpNorm<Eigen::Infinity>() <= kOptimalityRel * scale)) {
+    return false;
+  }
+  if (q == 0) {
+    return true;
+  }
+  r_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(d_.head(q));
+  double u_scale = 0.0;
+  for (Index j = 0; j < q; ++j) {
+    u_scale = std::max(u_scale, std::abs(d_(j)));
+  }
+  for (Index j = q_eq_; j < q; ++j) {
+    if (!(d_(j) >= -kOptimalityRel * u_scale)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void ActiveSetSolver::primal_direction() {
+  const Index n = n_;
+  z_.setZero();
+  for (Index k = q_; k < n; ++k) {
+    const double dk = d_(k);
+    if (dk != 0.0) {
+      z_.noalias() += dk * j_.col(k);
+    }
+  }
+}
+
+void ActiveSetSolver::add_active(Index id, double multiplier) {
+  const Index q = q_;
+  const Index n = n_;
+  if (n - q > 1) {
+    // Bring the largest entry of d(q..) to position q by swapping columns of J (an orthogonal
+    // change of the trailing basis): the reflector then mixes only the columns with d != 0,
+    // which keeps J sparse for the planner's block-structured problems.
+    Index k_max = q;
+    double d_max = std::abs(d_(q));
+    for (Index k = q + 1; k < n; ++k) {
+      if (std::abs(d_(k)) > d_max) {
+        d_max = std::abs(d_(k));
+        k_max = k;
+      }
+    }
+    if (k_max != q) {
+      j_.col(q).swap(j_.col(k_max));
+      std::swap(d_(q), d_(k_max));
+    }
+    // Reflector P = I - tau v v', v = (1, d(q+1..n-1) / (d(q) - beta)), with P d(q..) =
+    // (beta, 0, ..., 0); then J(:, q..) <- J(:, q..) P keeps J'N = [R; 0].
+    const double alpha = d_(q);
+    const double sigma = d_.tail(n - q - 1).squaredNorm();
+    if (sigma > 0.0) {
+      const double norm = std::sqrt(alpha * alpha + sigma);
+      const double beta = alpha > 0.0 ? -norm : norm;
+      const double tau = (beta - alpha) / beta;
+      const double scale = 1.0 / (alpha - beta);
+      // w = J(:, q..) v
+      work_ = j_.col(q);
+      for (Index k = q + 1; k < n; ++k) {
+        const double vk = d_(k) * scale;
+        if (vk != 0.0) {
+          work_.noalias() += vk * j_.col(k);
+        }
+      }
+      work_ *= tau;
+      j_.col(q) -= work_;
+      for (Index k = q + 1; k < n; ++k) {
+        const double vk = d_(k) * scale;
+        if (vk != 0.0) {
+          j_.col(k).noalias() -= vk * work_;
+        }
+      }
+      d_(q) = beta;
+      d_.tail(n - q - 1).setZero();
+    }
+  }
+  r_.col(q).head(q + 1) = d_.head(q + 1);
+  u_(q) = multiplier;
+  active_[static_cast<std::size_t>(q)] = id;
+  q_ = q + 1;
+}
+
+void ActiveSetSolver::drop_active(Index k) {
+  const Index q = q_;
+  const Index id = active_[static_cast<std::size_t>(k)];
+  if (id >= m_e_) {
+    in_state_[static_cast<std::size_t>(id - m_e_)] = kInactive;
+  }
+  for (Index j = k; j + 1 < q; ++j) {
+    r_.col(j).head(j + 2) = r_.col(j + 1).head(j + 2);
+    u_(j) = u_(j + 1);
+    active_[static_cast<std::size_t>(j)] = active_[static_cast<std::size_t>(j + 1)];
+  }
+  // R is now upper Hessenberg from column k on; restore the triangle with Givens rotations
+  // of rows (j, j+1), applied to the columns j, j+1 of J as well (J'N = R stays true).
+  for (Index j = k; j + 1 < q; ++j) {
+    Eigen::JacobiRotation<double> rot;
+    double diag = 0.0;
+    rot.makeGivens(r_(j, j), r_(j + 1, j), &diag);
+    r_(j, j) = diag;
+    r_(j + 1, j) = 0.0;
+    const Index rest = q - 2 - j;  // columns j+1 .. q-2
+    if (rest > 0) {
+      auto rows = r_.block(j, j + 1, 2, rest);
+      rows.applyOnTheLeft(0, 1, rot.adjoint());
+    }
+    j_.applyOnTheRight(j, j + 1, rot);
+  }
+  q_ = q - 1;
+}
+
+QpStatus ActiveSetSolver::run(const QpProblem& p, QpSolution& out) {
+  const Index n = p.variables();
+  n_ = n;
+  out.iterations = 0;
+  z_.resize(n);
+  work_.resize(n);
+
+  if (!factorize(p.hessian)) {
+    return QpStatus::kNumericalError;
+  }
+  // Unconstrained minimiser -H^{-1} g = -J J' g.
+  z_.noalias() = j_.triangularView<Eigen::Upper>().transpose() * p.gradient;
+  x_.noalias() = j_.triangularView<Eigen::Upper>() * z_;
+  x_ = -x_;
+
+  gradient_copy_ = p.gradient;
+  load_constraints(p);
+  const Index m_e = m_e_;
+  const Index m_i = m_i_;
+
+  r_.resize(n, n);
+  d_.resize(n);
+  step_r_.resize(n);
+  u_.resize(n);
+  active_.assign(static_cast<std::size_t>(n), 0);
+  q_ = 0;
+  q_eq_ = 0;
+
+  const long long auto_limit = 10LL * (static_cast<long long>(n) + m_i) + 100LL;
+  const long long limit = max_iterations > 0 ? max_iterations : auto_limit;
+  long long iterations = 0;
+  auto report_iterations = [&]() {
+    out.iterations = static_cast<int>(std::min<long long>(iterations, 1LL << 30));
+  };
+  auto threshold = [&](Index c, double xinf) {
+    return kViolationRel * (std::abs(con_rhs_(c)) + con_norm1_(c) * xinf);
+  };
+
+  // ---- equalities: always a full step, never removed.
+  for (Index e = 0; e < m_e; ++e) {
+    const double s = dot_normal(e, x_) - con_rhs_(e);
+    const double ignore =
+        std::max(threshold(e, x_.lpNorm<Eigen::Infinity>()), kIgnoreFraction * feasibility_tolerance);
+    if (q_ >= n) {
+      if (std::abs(s) <= ignore) {
+        continue;
+      }
+      report_iterations();
+      return QpStatus::kInfeasible;
+    }
+    compute_d(e);
+    const Index tail = n - q_;
+    const double d2sq = d_.tail(tail).squaredNorm();
+    if (!(d2sq > kDependentRel * kDependentRel * d_.squaredNorm())) {
+      // Dependent on the equalities already active (or a zero row): redundant or inconsistent.
+      if (std::abs(s) <= ignore) {
+        continue;
+      }
+      report_iterations();
+      return QpStatus::kInfeasible;
+    }
+    if (++iterations > limit) {
+      --iterations;
+      report_iterations();
+      return QpStatus::kMaxIterations;
+    }
+    primal_direction();
+    const double t = -s / d2sq;
+    x_.noalias() += t * z_;
+    add_active(e, t);
+    ++q_eq_;
+  }
+
+  // ---- inequalities: the dual method.
+  for (;;) {
+    const double xinf = x_.lpNorm<Eigen::Infinity>();
+    Index p_id = -1;
+    double worst = 0.0;
+    auto consider = [&](int c, double s) {
+      if (c < 0 || s >= 0.0 || in_state_[static_cast<std::size_t>(c - m_e)] != kInactive) {
+        return true;
+      }
+      if (s >= -threshold(c, xinf)) {
+        return true;
+      }
+      if (con_inv_norm2_(c) == 0.0) {
+        return false;  // 0 >= b with b > 0: no x satisfies this row
+      }
+      const double v = -s * con_inv_norm2_(c);
+      if (v > worst) {
+        worst = v;
+        p_id = c;
+      }
+      return true;
+    };
+    for (const auto& [row, c_lo, c_up] : scan_) {
+      const double ax = dot_row(row, x_);
+      const double s_lo = c_lo >= 0 ? ax - con_rhs_(c_lo) : 0.0;
+      const double s_up = c_up >= 0 ? -ax - con_rhs_(c_up) : 0.0;
+      if (!consider(c_lo, s_lo) || !consider(c_up, s_up)) {
+        report_iterations();
+        return QpStatus::kInfeasible;
+      }
+    }
+    if (p_id < 0) {
+      break;  // primal feasible (and dual feasible throughout): optimal
+    }
+
+    double u_p = 0.0;
+    for (;;) {
+      if (++iterations > limit) {
+        --iterations;
+        report_iterations();
+        return QpStatus::kMaxIterations;
+      }
+      const double s = dot_normal(p_id, x_) - con_rhs_(p_id);
+      compute_d(p_id);
+      const Index q = q_;
+      const Index q_in = q - q_eq_;
+      // Dual direction of the active inequalities (the trailing triangle of R suffices).
+      if (q_in > 0) {
+        step_r_.head(q_in) = d_.segment(q_eq_, q_in);
+        r_.block(q_eq_, q_eq_, q_in, q_in)
+            .triangularView<Eigen::Upper>()
+            .solveInPlace(step_r_.head(q_in));
+      }
+      double t1 = kInf;
+      Index k_drop = -1;
+      for (Index j = 0; j < q_in; ++j) {
+        const double rj = step_r_(j);
+        if (rj > 0.0) {
+          const double ratio = u_(q_eq_ + j) / rj;
+          if (ratio < t1) {
+            t1 = ratio;
+            k_drop = q_eq_ + j;
+          }
+        }
+      }
+      const Index tail = n - q;
+      const double d2sq = tail > 0 ? d_.tail(tail).squaredNorm() : 0.0;
+      const bool dependent = !(d2sq > kDependentRel * kDependentRel * d_.squaredNorm());
+      const double t2 = dependent ? kInf : -s / d2sq;
+
+      if (k_drop < 0 && dependent) {
+        // a_p = N r with r <= 0 on the active inequalities: the dual is unbounded, i.e. the
+        // problem is infeasible -- unless the violation is drift of x off the active
+        // constraints (degenerate vertices with ill-conditioned R). Re-anchor x on the active
+        // constraints first, then test the Farkas certificate on the data, not on x:
+        //   every feasible x has a_p'x = sum r_j a_j'x <= sum r_j b_j =: beta, so the
+        //   violation of p is at least delta = b_p - beta.
+        refine();
+        const double s_new = dot_normal(p_id, x_) - con_rhs_(p_id);
+        step_r_.head(q) = d_.head(q);
+        r_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(step_r_.head(q));
+        if (-s_new <= threshold(p_id, x_.lpNorm<Eigen::Infinity>())) {
+          if (u_p != 0.0) {
+            u_.head(q).noalias() += u_p * step_r_.head(q);  // as below
+          }
+          break;  // satisfied after all: scan again
+        }
+        double beta = 0.0;
+        double scale = std::abs(con_rhs_(p_id));
+        for (Index j = 0; j < q; ++j) {
+          const double term = step_r_(j) * con_rhs_(active_[static_cast<std::size_t>(j)]);
+          beta += term;
+          scale += std::abs(term);
+        }
+        const double delta = con_rhs_(p_id) - beta;
+        if (delta > std::max(kCertificateRel * scale, kIgnoreFraction * feasibility_tolerance)) {
+          report_iterations();
+          return QpStatus::kInfeasible;
+        }
+        // Implied by the active constraints up to round-off: not a real violation. A
+        // multiplier p gathered in partial steps moves to the active constraints that imply
+        // it (u_p a_p = u_p N r); the final optimality check catches a sign problem.
+        if (u_p != 0.0) {
+          u_.head(q).noalias() += u_p * step_r_.head(q);
+        }
+        in_state_[static_cast<std::size_t>(p_id - m_e)] = kIgnored;
+        break;
+      }
+      if (dependent) {
+        // Dual step only; the blocking constraint leaves.
+        u_.segment(q_eq_, q_in).noalias() -= t1 * step_r_.head(q_in);
+        u_p += t1;
+        drop_active(k_drop);
+        continue;
+      }
+      primal_direction();
+      const bool full = t2 <= t1;
+      const double t = full ? t2 : t1;
+      x_.noalias() += t * z_;
+      if (q_in > 0) {
+        u_.segment(q_eq_, q_in).noalias() -= t * step_r_.head(q_in);
+      }
+      u_p += t;
+      if (full) {
+        add_active(p_id, u_p);
+        in_state_[static_cast<std::size_t>(p_id - m_e)] = kActive;
+        break;
+      }
+      drop_active(k_drop);
+    }
+  }
+
+  report_iterations();
+  if (!x_.allFinite()) {
+    return QpStatus::kNumericalError;
+  }
+  double violation = p.max_violation(x_);
+  if (!(violation <= kIgnoreFraction * feasibility_tolerance)) {
+    // Drift off the active constraints: re-anchor and keep the better point.
+    work_ = x_;
+    refine();
+    const double refined = p.max_violation(x_);
+    if (refined < violation) {
+      violation = refined;
+    } else {
+      x_ = work_;
+    }
+  }
+  if (!(violation <= feasibility_tolerance)) {
+    return QpStatus::kNumericalError;
+  }
+  if (!optimality_holds()) {
+    return QpStatus::kNumericalError;
+  }
+  out.x = x_;
+  out.objective = p.objective(x_);
+  return QpStatus::kSolved;
+}
+
+std::unique_ptr<QpSolver> make_active_set_solver() {
+  return std::make_unique<ActiveSetSolver>();
+}
+
+}  // namespace asvp::detail

@@ -1,0 +1,105 @@
+#pragma once
+/// @file active_set.hpp
+/// Internal: the dense Goldfarb-Idnani dual active-set QP solver and the backend factories
+/// used by make_qp_solver().
+
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "asvp/qp.hpp"
+
+namespace asvp::detail {
+
+/// Goldfarb-Idnani dual active-set method (Math. Programming 27, 1983) for a strictly convex
+/// dense QP. With H = L L', the method keeps J = L^{-T} Q and the upper-triangular R of
+/// L^{-1} N = Q [R; 0] (N = normals of the active constraints) and updates both when a
+/// constraint enters (one Householder reflection) or leaves (Givens rotations).
+/// Equalities are added first and never leave; a two-sided row is two one-sided constraints;
+/// a row with lower == upper is an equality.
+class ActiveSetSolver final : public QpSolver {
+public:
+  [[nodiscard]] QpSolution solve(const QpProblem& problem) override;
+  [[nodiscard]] const char* name() const override { return "active-set"; }
+
+  /// Limit on the number of active-set changes (additions plus removals) of one solve;
+  /// 0 = automatic (10 * (variables + one-sided constraints) + 100).
+  int max_iterations = 0;
+
+private:
+  enum : unsigned char { kInactive = 0, kActive = 1, kIgnored = 2 };
+
+  QpStatus run(const QpProblem& problem, QpSolution& out);
+  void load_constraints(const QpProblem& problem);
+  /// Appends constraint `id` to the active set; d_ must hold J' a for its normal a. One
+  /// Householder reflection of the trailing columns of J (columns with a zero entry of the
+  /// reflector vector are skipped).
+  void add_active(Eigen::Index id, double multiplier);
+  /// z_ = J2 d2 (columns q.. of J times d_(q..)), skipping zero entries of d_.
+  void primal_direction();
+  /// Moves x back onto the active constraints (removes accumulated drift).
+  void refine();
+  /// KKT check of the final point: zero reduced gradient, non-negative multipliers.
+  [[nodiscard]] bool optimality_holds();
+  /// Removes the active constraint at position k.
+  void drop_active(Eigen::Index k);
+
+  /// a_c' v for constraint c (sign included).
+  [[nodiscard]] double dot_normal(Eigen::Index c, const Eigen::VectorXd& v) const;
+  /// a_r' v for stored row r.
+  [[nodiscard]] double dot_row(Eigen::Index r, const Eigen::VectorXd& v) const;
+  /// d_ = J' a_c.
+  void compute_d(Eigen::Index c);
+
+  /// H = L L' by rows within the envelope of H (first_[i] = first non-zero column of row i):
+  /// the planner's block-diagonal Hessians cost O(n) instead of O(n^3). Also sets J = L^{-T}.
+  bool factorize(const Eigen::MatrixXd& hessian);
+
+  using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Eigen::MatrixXd hsym_;   ///< Symmetric part of H.
+  RowMajorMatrix l_;       ///< Cholesky factor L (lower triangle within the envelope).
+  std::vector<Eigen::Index> first_;
+  // The rows of A_eq and A_in, stored sparse (the planner's rows touch one segment).
+  std::vector<int> row_start_; ///< per row, into row_index_ / row_value_
+  std::vector<int> row_index_;
+  std::vector<double> row_value_;
+  std::vector<int> row_fill_;  ///< construction workspace
+  std::vector<int> csc_start_; ///< construction workspace (column-wise copy)
+  std::vector<int> csc_row_;
+  std::vector<double> csc_value_;
+  // Constraints: ids 0..m_e-1 equalities a'x = b, then m_i one-sided inequalities a'x >= b,
+  // each a stored row times +1 or -1.
+  Eigen::Index m_e_ = 0;
+  Eigen::Index m_i_ = 0;
+  std::vector<int> con_row_;
+  std::vector<double> con_sign_;
+  Eigen::VectorXd con_rhs_;     ///< b (sign included)
+  Eigen::VectorXd con_norm1_;   ///< |a|_1 (round-off scale)
+  Eigen::VectorXd con_inv_norm2_; ///< 1 / |a|_2 (0 for a zero row)
+  /// Inequality rows to scan: stored row, id of its lower side and of its upper side (-1: none).
+  std::vector<std::array<int, 3>> scan_;
+
+  // Factorisation and iterates.
+  Eigen::MatrixXd j_;  ///< J, n x n
+  Eigen::MatrixXd r_;  ///< R, upper triangle of the leading q x q block used
+  Eigen::VectorXd x_;
+  Eigen::VectorXd gradient_copy_;
+  Eigen::VectorXd d_;  ///< J' a
+  Eigen::VectorXd z_;  ///< primal step direction
+  Eigen::VectorXd step_r_; ///< dual step direction R^{-1} d1 (inequality part)
+  Eigen::VectorXd u_;  ///< multipliers of the active constraints, by position
+  Eigen::VectorXd work_;
+  std::vector<Eigen::Index> active_;   ///< constraint id by position
+  std::vector<unsigned char> in_state_; ///< kInactive / kActive / kIgnored per inequality
+  Eigen::Index n_ = 0;
+  Eigen::Index q_ = 0;        ///< number of active constraints
+  Eigen::Index q_eq_ = 0;     ///< of which equalities (positions 0..q_eq_-1)
+};
+
+/// The Goldfarb-Idnani backend.
+[[nodiscard]] std::unique_ptr<QpSolver> make_active_set_solver();
+/// The COIN-OR CLP backend (clp_backend.cpp).
+[[nodiscard]] std::unique_ptr<QpSolver> make_clp_solver();
+
+}  // namespace asvp::detail

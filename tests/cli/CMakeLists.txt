@@ -1,0 +1,49 @@
+# Command-line checks of `asvp plan` / `asvp demo` (added by tests/CMakeLists.txt when asvp_cli exists).
+# The checkers use only the standard library of Debian's /usr/bin/python3 (any python3 >= 3.7 works).
+find_program(ASVP_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT ASVP_PYTHON3)
+  find_program(ASVP_PYTHON3 python3)
+endif()
+set(ASVP_CLI $<TARGET_FILE:asvp_cli>)
+set(CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_plan_json.py)
+file(GLOB ASVP_EXAMPLES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.json)
+
+add_test(NAME cli.help COMMAND ${ASVP_CLI} --help)
+add_test(NAME cli.demo COMMAND ${ASVP_CLI} demo)
+
+foreach(example ${ASVP_EXAMPLES})
+  get_filename_component(name ${example} NAME_WE)
+  add_test(NAME cli.plan.${name} COMMAND ${ASVP_CLI} plan ${example})
+  if(ASVP_PYTHON3)
+    add_test(NAME cli.plan_json.${name} COMMAND ${ASVP_PYTHON3} ${CHECK} --asvp ${ASVP_CLI} --input ${example} --repeat)
+  endif()
+endforeach()
+
+if(ASVP_PYTHON3)
+  # Two shipped CommonRoad scenes: the smallest, and one with an on-ramp (skipped without the data).
+  foreach(scene USA_US101-1_1_T-1.xml USA_US101-22_1_T-1.xml)
+    add_test(NAME cli.plan_commonroad.${scene}
+      COMMAND ${ASVP_PYTHON3} ${CHECK} --asvp ${ASVP_CLI} --text --repeat
+              --data-dir ${ASVP_SHARED_DATA_DIR}/commonroad-us101 --scene ${scene})
+    set_tests_properties(cli.plan_commonroad.${scene} PROPERTIES SKIP_RETURN_CODE 77)
+  endforeach()
+  add_test(NAME cli.plan_commonroad_vehicle_ego
+    COMMAND ${ASVP_PYTHON3} ${CHECK} --asvp ${ASVP_CLI} --data-dir ${ASVP_SHARED_DATA_DIR}/commonroad-us101
+            --scene USA_US101-1_1_T-1.xml -- --ego-vehicle 484 --step 10)
+  set_tests_properties(cli.plan_commonroad_vehicle_ego PROPERTIES SKIP_RETURN_CODE 77)
+
+  # Unusable input: exit status exactly 2 with the reason on stderr.
+  set(FIX ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+  add_test(NAME cli.exit2.malformed_json
+    COMMAND ${ASVP_PYTHON3} ${CHECK} --asvp ${ASVP_CLI} --input ${FIX}/malformed.json --expect-exit 2)
+  add_test(NAME cli.exit2.unknown_key
+    COMMAND ${ASVP_PYTHON3} ${CHECK} --asvp ${ASVP_CLI} --input ${FIX}/unknown_key.json --expect-exit 2)
+  add_test(NAME cli.exit2.missing_file
+    COMMAND ${ASVP_PYTHON3} ${CHECK} --asvp ${ASVP_CLI} --input ${FIX}/no_such_file.json --expect-exit 2)
+  add_test(NAME cli.exit2.unknown_param
+    COMMAND ${ASVP_PYTHON3} ${CHECK} --asvp ${ASVP_CLI} --input ${PROJECT_SOURCE_DIR}/examples/01_free_road.json
+            --expect-exit 2 -- --param v_maxx=3)
+  add_test(NAME cli.exit2.invalid_param_value
+    COMMAND ${ASVP_PYTHON3} ${CHECK} --asvp ${ASVP_CLI} --input ${PROJECT_SOURCE_DIR}/examples/01_free_road.json
+            --expect-exit 2 -- --param v_max=-5)
+endif()

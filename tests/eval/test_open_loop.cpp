@@ -1,0 +1,320 @@
+// Open-loop replay: metric functions against hand-computed values, the protocol on synthetic
+// recorded scenes with known answers, case sampling, thread-count independence, and a smoke
+// run on two shipped CommonRoad scenes.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "asvp/data/commonroad.hpp"
+#include "asvp/eval/open_loop.hpp"
+
+namespace {
+
+using asvp::eval::Maneuver;
+using asvp::eval::OpenLoopConfig;
+using asvp::eval::ReplayScene;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A vehicle recorded at steps 0..steps with a state function of time.
+struct Motion {
+  double x = 0.0, y = 0.0, v = 0.0, a = 0.0;
+};
+asvp::data::RecordedVehicle vehicle(int id, int steps, double dt, const std::function<Motion(double)>& f,
+                                    double length = 5.0, double width = 2.0) {
+  asvp::data::RecordedVehicle v;
+  v.id = id;
+  v.type = "car";
+  v.length = length;
+  v.width = width;
+  for (int k = 0; k <= steps; ++k) {
+    const Motion m = f(k * dt);
+    asvp::data::RecordedState s;
+    s.step = k;
+    s.x = m.x;
+    s.y = m.y;
+    s.orientation = 0.0;
+    s.velocity = m.v;
+    s.acceleration = m.a;
+    v.states.push_back(s);
+  }
+  return v;
+}
+
+ReplayScene straight_scene(const std::string& name, int lanes) {
+  ReplayScene s;
+  s.name = name;
+  s.scene.dt = 0.1;
+  s.scene.road = asvp::Road::straight(lanes, 3.5, -200.0, 1500.0);
+  return s;
+}
+
+/// Ego (id 1) recorded braking from 15 to 5 m/s at 2 m/s^2 behind a leader (id 2) at 5 m/s.
+ReplayScene braking_scene() {
+  ReplayScene s = straight_scene("brake", 1);
+  s.scene.vehicles.push_back(vehicle(1, 100, 0.1, [](double t) {
+    const double tb = std::min(t, 5.0);
+    return Motion{15.0 * tb - tb * tb + 5.0 * (t - tb), 0.0, 15.0 - 2.0 * tb, t < 5.0 ? -2.0 : 0.0};
+  }));
+  s.scene.vehicles.push_back(vehicle(2, 100, 0.1, [](double t) { return Motion{60.0 + 5.0 * t, 0.0, 5.0, 0.0}; }));
+  return s;
+}
+
+/// Ego (id 1) recorded changing from lane 0 to lane 1 (y 0 -> 3.5 between 3 s and 6 s), free road.
+ReplayScene lane_change_scene() {
+  ReplayScene s = straight_scene("change", 2);
+  s.scene.vehicles.push_back(vehicle(1, 100, 0.1, [](double t) {
+    const double u = std::clamp((t - 3.0) / 3.0, 0.0, 1.0);
+    return Motion{12.0 * t, 3.5 * (3.0 * u * u - 2.0 * u * u * u), 12.0, 0.0};
+  }));
+  return s;
+}
+
+// ------------------------------------------------------------------ metrics
+
+TEST(OpenLoopMetrics, ResponseTimeOfTheFrontVehicle) {
+  const asvp::Road road = asvp::Road::straight(2, 3.5, -100.0, 500.0);
+  const asvp::eval::Pose ego{0.0, 0.0, 0.0, 10.0, 5.0, 2.0};
+  // Same speed, 25 m bumper gap, both braking at 2 m/s^2: the ego may wait 25 / 10 = 2.5 s.
+  const std::vector<asvp::eval::Pose> others{{30.0, 0.3, 0.0, 10.0, 5.0, 2.0},
+                                             {50.0, 0.0, 0.0, 0.0, 5.0, 2.0},   // farther ahead
+                                             {10.0, 3.5, 0.0, 0.0, 5.0, 2.0},   // other lane
+                                             {-20.0, 0.0, 0.0, 30.0, 5.0, 2.0}}; // behind
+  const auto f = asvp::eval::front_response(road, ego, others, 2.0);
+  ASSERT_TRUE(f.exists);
+  EXPECT_EQ(f.index, 0);
+  EXPECT_NEAR(f.gap, 25.0, 1e-9);
+  EXPECT_NEAR(f.response_time, 2.5, 1e-9);
+  // Front vehicle standing 15 m ahead (gap 10 m), ego at 10 m/s braking at 2 m/s^2:
+  // stopping distance 25 m > 10 m, so no delay is enough.
+  const auto g = asvp::eval::front_response(road, ego, {{20.0, 0.0, 0.0, 0.0, 5.0, 2.0}}, 2.0);
+  ASSERT_TRUE(g.exists);
+  EXPECT_NEAR(g.gap, 10.0, 1e-9);
+  EXPECT_EQ(g.response_time, 0.0);
+  // Standing 40 m ahead (gap 35): the ego may drive on (35 - 25) / 10 = 1 s.
+  const auto h = asvp::eval::front_response(road, ego, {{40.0, 0.0, 0.0, 0.0, 5.0, 2.0}}, 2.0);
+  EXPECT_NEAR(h.response_time, 1.0, 1e-9);
+  // Nobody ahead in the lane.
+  const auto none = asvp::eval::front_response(road, ego, {{10.0, 3.5, 0.0, 0.0, 5.0, 2.0}}, 2.0);
+  EXPECT_FALSE(none.exists);
+  EXPECT_EQ(none.response_time, kInf);
+}
+
+TEST(OpenLoopMetrics, RiskShare) {
+  EXPECT_DOUBLE_EQ(asvp::eval::risk_share({0.5, 2.0, kInf, 0.99}, 1.0), 0.5);
+  EXPECT_DOUBLE_EQ(asvp::eval::risk_share({1.0, 1.5}, 1.0), 0.0);  // exactly 1 s is not risky
+  EXPECT_DOUBLE_EQ(asvp::eval::risk_share({}, 1.0), 0.0);
+}
+
+TEST(OpenLoopMetrics, LaneOfPoint) {
+  const asvp::Road road = asvp::Road::straight(3, 3.5, -100.0, 500.0);
+  EXPECT_EQ(asvp::eval::lane_of_point(road, {10.0, 0.2}), 0);
+  EXPECT_EQ(asvp::eval::lane_of_point(road, {10.0, 1.8}), 1);   // past the boundary at 1.75
+  EXPECT_EQ(asvp::eval::lane_of_point(road, {10.0, 7.1}), 2);
+  EXPECT_EQ(asvp::eval::lane_of_point(road, {10.0, 20.0}), 2);  // outside: the nearest
+}
+
+// ------------------------------------------------------------------ cases
+
+TEST(OpenLoopCases, EnumerateAndClassify) {
+  std::vector<ReplayScene> scenes{braking_scene(), lane_change_scene()};
+  OpenLoopConfig config;
+  const auto cases = asvp::eval::enumerate_cases(scenes, config);
+  // 10 s scenes: one start each; both vehicles of "brake", the one of "change".
+  ASSERT_EQ(cases.size(), 3u);
+  EXPECT_EQ(cases[0].id, "brake:v1:s0");
+  EXPECT_EQ(cases[0].maneuver, Maneuver::kLaneKeep);
+  EXPECT_EQ(cases[0].end_step, 100);
+  EXPECT_TRUE(cases[0].full_window);
+  EXPECT_EQ(cases[2].id, "change:v1:s0");
+  EXPECT_EQ(cases[2].maneuver, Maneuver::kLaneChange);
+  EXPECT_EQ(cases[2].start_lane, 0);
+  EXPECT_EQ(cases[2].target_lane, 1);
+  // A 6 s window with a 2 s stride: starts at 0, 2, 4 s.
+  config.window = 6.0;
+  config.stride = 2.0;
+  const auto shorter = asvp::eval::enumerate_cases({lane_change_scene()}, config);
+  ASSERT_EQ(shorter.size(), 3u);
+  EXPECT_EQ(shorter[1].start_step, 20);
+  EXPECT_EQ(shorter[1].end_step, 80);
+  // Window longer than the scene: the scene's length, flagged.
+  config.window = 12.0;
+  const auto whole = asvp::eval::enumerate_cases({lane_change_scene()}, config);
+  ASSERT_EQ(whole.size(), 1u);
+  EXPECT_FALSE(whole[0].full_window);
+  EXPECT_NEAR(whole[0].window, 10.0, 1e-9);
+}
+
+TEST(OpenLoopCases, SelectionIsSeededAndPerManeuver) {
+  std::vector<asvp::eval::ReplayCase> cases;
+  for (int i = 0; i < 30; ++i) {
+    asvp::eval::ReplayCase c;
+    c.vehicle = i;
+    c.maneuver = i % 3 == 0 ? Maneuver::kLaneChange : Maneuver::kLaneKeep;  // 10 LC, 20 LK
+    c.id = std::to_string(i);
+    cases.push_back(c);
+  }
+  const auto a = asvp::eval::select_cases(cases, 5, 7);
+  const auto b = asvp::eval::select_cases(cases, 5, 7);
+  ASSERT_EQ(a.size(), 10u);
+  int lc = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].id, b[i].id);
+    lc += a[i].maneuver == Maneuver::kLaneChange ? 1 : 0;
+    if (i > 0) EXPECT_LT(a[i - 1].vehicle, a[i].vehicle);  // input order kept
+  }
+  EXPECT_EQ(lc, 5);
+  bool differs = false;
+  for (std::uint64_t seed = 8; seed < 12 && !differs; ++seed) {
+    const auto c = asvp::eval::select_cases(cases, 5, seed);
+    for (std::size_t i = 0; i < c.size(); ++i) differs = differs || c[i].id != a[i].id;
+  }
+  EXPECT_TRUE(differs);
+  // Fewer LC cases than asked: all 10 of them, and 15 LK.
+  const auto more = asvp::eval::select_cases(cases, 15, 1);
+  EXPECT_EQ(more.size(), 25u);
+  EXPECT_EQ(asvp::eval::select_cases(cases, -1, 1).size(), 30u);
+}
+
+// ------------------------------------------------------------------ the protocol
+
+TEST(OpenLoopProtocol, BrakesBehindASlowerRecordedLeader) {
+  const ReplayScene scene = braking_scene();
+  OpenLoopConfig config;
+  const auto cases = asvp::eval::enumerate_cases({scene}, config);
+  ASSERT_FALSE(cases.empty());
+  const auto r = asvp::eval::run_case(scene, cases[0], "asvp", asvp::PlannerParams{}, config);
+  ASSERT_FALSE(r.error) << r.error_message;
+  EXPECT_EQ(r.cycles, 50);  // 10 s at 5 Hz
+  EXPECT_FALSE(r.collided) << (r.collision ? r.collision->explanation : "");
+  EXPECT_TRUE(r.reached_target);
+  EXPECT_EQ(r.no_trajectory_cycles, 0);
+  ASSERT_FALSE(r.ego_track.empty());
+  // The leader drives at 5 m/s from 60 m: the ego must be down near its speed at the end
+  // and behind it.
+  const auto& end = r.ego_track.back();
+  EXPECT_LT(end.speed, 7.0);
+  EXPECT_LT(end.x, 60.0 + 5.0 * 10.0 - 5.0);
+  EXPECT_NEAR(end.t, 10.0, 1e-9);
+  EXPECT_LT(r.planner.mean_speed, 15.0);
+  EXPECT_GT(r.planner.min_response_time, 0.0);
+  // The human: 15 -> 5 m/s over 5 s, then 5 m/s: mean (10 * 5 + 5 * 5) / 10 = 7.5 m/s.
+  EXPECT_NEAR(r.human.mean_speed, 7.5, 0.02);
+  EXPECT_EQ(r.human.samples, 200);  // every 0.05 s
+  EXPECT_EQ(r.human_collisions, 0);
+  // At t = 0 the human gap is 60 - 5 = 55 m at 15 vs 5 m/s:
+  // response time (55 + 25/4 - 225/4) / 15 = 0.333 s.
+  ASSERT_FALSE(r.human_track.empty());
+  EXPECT_NEAR(r.human_track[0].response_time, (55.0 + 6.25 - 56.25) / 15.0, 1e-9);
+  EXPECT_EQ(r.human_track[0].front, 2);
+}
+
+TEST(OpenLoopProtocol, ChangesToTheTargetLane) {
+  const ReplayScene scene = lane_change_scene();
+  OpenLoopConfig config;
+  const auto cases = asvp::eval::enumerate_cases({scene}, config);
+  ASSERT_EQ(cases.size(), 1u);
+  ASSERT_EQ(cases[0].maneuver, Maneuver::kLaneChange);
+  const auto r = asvp::eval::run_case(scene, cases[0], "asvp", asvp::PlannerParams{}, config);
+  ASSERT_FALSE(r.error) << r.error_message;
+  EXPECT_FALSE(r.collided);
+  EXPECT_EQ(r.planner.end_lane, 1);
+  EXPECT_TRUE(r.reached_target);
+  EXPECT_TRUE(r.success);
+  EXPECT_FALSE(r.failure);
+  EXPECT_GE(r.lane_changes, 1);
+  // The planner was told the target lane every cycle.
+  ASSERT_FALSE(r.cycle_log.empty());
+  EXPECT_EQ(r.cycle_log.back().ego_lane, 1);
+}
+
+TEST(OpenLoopProtocol, RearEndByANonReactiveFollowerIsBlamedOnTheReplay) {
+  // Ego and follower recorded at 20 m/s, 15 m apart; a planner limited to 10 m/s slows down
+  // and the recorded follower, which cannot react, runs into it.
+  ReplayScene scene = straight_scene("rear", 1);
+  scene.scene.vehicles.push_back(vehicle(1, 100, 0.1, [](double t) { return Motion{20.0 * t, 0.0, 20.0, 0.0}; }));
+  scene.scene.vehicles.push_back(vehicle(2, 100, 0.1, [](double t) { return Motion{-15.0 + 20.0 * t, 0.0, 20.0, 0.0}; }));
+  OpenLoopConfig config;
+  auto cases = asvp::eval::enumerate_cases({scene}, config);
+  ASSERT_EQ(cases.size(), 2u);
+  asvp::PlannerParams params;
+  params.v_max = 10.0;
+  const auto r = asvp::eval::run_case(scene, cases[0], "asvp", params, config);
+  ASSERT_FALSE(r.error) << r.error_message;
+  ASSERT_TRUE(r.collided);
+  ASSERT_TRUE(r.collision.has_value());
+  EXPECT_EQ(r.collision->other, 2);
+  EXPECT_EQ(r.collision->position, "rear");
+  EXPECT_EQ(r.collision->blame, "replay");
+  EXPECT_TRUE(r.failure);
+  EXPECT_FALSE(r.success);
+  EXPECT_LT(r.collision->ds, 0.0);
+}
+
+TEST(OpenLoopProtocol, ResultsDoNotDependOnTheThreadCount) {
+  std::vector<ReplayScene> scenes{braking_scene(), lane_change_scene()};
+  OpenLoopConfig config;
+  const auto cases = asvp::eval::enumerate_cases(scenes, config);
+  const auto one = asvp::eval::run_open_loop(scenes, cases, {"asvp"}, config, 1);
+  const auto two = asvp::eval::run_open_loop(scenes, cases, {"asvp"}, config, 2);
+  EXPECT_EQ(asvp::eval::cases_csv(one), asvp::eval::cases_csv(two));
+  EXPECT_EQ(asvp::eval::table_csv(asvp::eval::summarize(one)), asvp::eval::table_csv(asvp::eval::summarize(two)));
+  for (std::size_t i = 0; i < one.size(); ++i)
+    EXPECT_EQ(asvp::eval::case_json(one[i], scenes[static_cast<std::size_t>(one[i].replay.scene)], config),
+              asvp::eval::case_json(two[i], scenes[static_cast<std::size_t>(two[i].replay.scene)], config));
+  const auto unknown = asvp::eval::run_open_loop(scenes, cases, {"no-such-method"}, config, 1);
+  ASSERT_FALSE(unknown.empty());
+  EXPECT_TRUE(unknown[0].error);
+}
+
+TEST(OpenLoopTables, RowsAndCsvColumns) {
+  std::vector<ReplayScene> scenes{braking_scene(), lane_change_scene()};
+  OpenLoopConfig config;
+  const auto results = asvp::eval::run_open_loop(scenes, asvp::eval::enumerate_cases(scenes, config), {"asvp"}, config, 1);
+  const auto rows = asvp::eval::summarize(results);
+  ASSERT_EQ(rows.size(), 4u);  // asvp LK, asvp LC, human LK, human LC
+  EXPECT_EQ(rows[0].method, "asvp");
+  EXPECT_EQ(rows[0].cases, 2);
+  EXPECT_EQ(rows[1].cases, 1);
+  EXPECT_EQ(rows[2].method, "human");
+  const std::string csv = asvp::eval::table_csv(rows);
+  EXPECT_EQ(csv.rfind("method,maneuver,cases,success,failure,risk,efficiency", 0), 0u);
+  EXPECT_NE(csv.find("\nhuman,LK,2,"), std::string::npos);
+  EXPECT_NE(asvp::eval::table_markdown(rows).find("| Human |"), std::string::npos);
+  EXPECT_NE(asvp::eval::table_text(rows).find("Lane keeping (2 cases)"), std::string::npos);
+}
+
+// ------------------------------------------------------------------ shipped scenes
+
+TEST(OpenLoopSmoke, TwoShippedScenes) {
+  const std::string dir = std::string(ASVP_SHARED_DATA_DIR) + "/commonroad-us101/";
+  const std::vector<std::string> files{"USA_US101-1_1_T-1.xml", "USA_US101-29_1_T-1.xml"};
+  std::vector<ReplayScene> scenes;
+  for (const auto& f : files) {
+    if (!std::filesystem::exists(dir + f)) GTEST_SKIP() << "shared data not found: " << dir + f;
+    auto r = asvp::data::load_commonroad(dir + f);
+    ASSERT_TRUE(r) << r.error().message;
+    scenes.push_back({f, std::move(*r), std::nullopt, false});
+  }
+  OpenLoopConfig config;
+  auto cases = asvp::eval::enumerate_cases(scenes, config);
+  ASSERT_FALSE(cases.empty());
+  cases = asvp::eval::select_cases(cases, 2, 0);
+  const auto results = asvp::eval::run_open_loop(scenes, cases, {"asvp"}, config, 2);
+  ASSERT_EQ(results.size(), cases.size());
+  for (const auto& r : results) {
+    EXPECT_FALSE(r.error) << r.replay.id << ": " << r.error_message;
+    EXPECT_GT(r.cycles, 0) << r.replay.id;
+    // Both scenes are shorter than 10 s (6.0 and 4.8 s): the window is the scene's length.
+    EXPECT_FALSE(r.replay.full_window) << r.replay.id;
+    if (!r.collided) EXPECT_EQ(r.cycles, static_cast<int>(std::lround(r.replay.window / 0.2))) << r.replay.id;
+  }
+}
+
+}  // namespace

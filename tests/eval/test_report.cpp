@@ -1,0 +1,440 @@
+// The data behind `asvp view`: reading the three sources, what the page is fed (decoded here
+// independently of the viewer), the derived series, determinism, the figures.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "asvp/data/result_json.hpp"
+#include "asvp/data/snapshot.hpp"
+#include "asvp/eval/closed_loop.hpp"
+#include "asvp/eval/report.hpp"
+#include "asvp/planner.hpp"
+
+namespace asvp::eval::report {
+namespace {
+
+using Json = nlohmann::json;
+
+// ------------------------------------------------------------------ helpers (independent decoder)
+
+std::vector<long long> ints(const std::string& packed, bool delta) {
+  std::vector<long long> out;
+  if (packed.empty()) return out;
+  std::stringstream ss(packed);
+  std::string cell;
+  long long acc = 0;
+  while (std::getline(ss, cell, ',')) {
+    long long v = std::stoll(cell);
+    if (delta) {
+      acc += v;
+      v = acc;
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::size_t count_of(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + needle.size())) ++n;
+  return n;
+}
+
+// A four-line episode, written by hand: 3 vehicles on a 3-lane road (width 4 m), 3 steps,
+// 2 cycles, a collision.
+//  vehicle 0 = ego in lane 1 (y = 4) at x = 100; 7 ahead in lane 1; 9 in lane 2 (left of the
+//  ego lane), 20 m behind; 5 in lane 1, 150 m ahead (beyond the agent range of 100 m).
+const char* kMiniLog =
+    R"({"type":"header","format":"asvp-closed-loop-episode-1","seed":3,"method":"asvp","tracking":"feedforward","sim_hz":5.000000,"plan_hz":5.000000,"duration":0.4,"lanes":3,"lane_width":4.000000,"speed_limit":20.000000,"see_behind":true,"step_fields":["id","x","y","heading","speed"],"trajectory_fields":["t","x","y","speed","s","d"],"vehicles":[{"id":0,"length":4.880,"width":1.900},{"id":7,"length":5.000,"width":2.000},{"id":9,"length":5.000,"width":2.000},{"id":5,"length":5.000,"width":2.000}]}
+{"type":"step","step":0,"t":0.000,"v":[[0,100.000,4.000,0.0000,15.000],[7,130.000,4.000,0.0000,12.000],[9,80.000,8.000,0.0000,18.000],[5,250.000,4.000,0.0000,10.000]]}
+{"type":"cycle","step":0,"t":0.000,"status":"success","fallback":false,"behavior":"keep","ego_lane":1,"target_lane":1,"ref":{"x0":-900.000,"y0":4.000,"heading":0.000000},"trajectory":[[0.000,100.000,4.000,15.000,1000.000,0.000],[0.200,103.000,4.000,15.000,1003.000,0.000],[0.400,106.000,4.000,15.000,1006.000,0.000]],"corridor":[{"lane":"C","layer":0,"lt":0.000,"ut":0.400,"s":[1000.000,1006.000],"d":[-0.500,0.500]},{"lane":"C","layer":1,"lt":0.400,"ut":0.900,"s":[1002.000,1015.000],"d":[-1.050,1.050]}],"voxels":[{"lane":"C","layer":0,"lt":0.000,"ut":0.400,"s":[1000.000,1006.000],"d":[-0.500,0.500]},{"lane":"C","layer":1,"lt":0.400,"ut":0.900,"s":[1002.000,1015.000],"d":[-1.050,1.050]}]}
+{"type":"step","step":1,"t":0.200,"v":[[0,103.000,4.000,0.0000,15.000],[7,132.400,4.000,0.0000,12.000],[9,83.600,8.000,0.0000,18.000],[5,252.000,4.000,0.0000,10.000]]}
+{"type":"cycle","step":1,"t":0.200,"status":"all_candidates_failed","fallback":true,"behavior":"keep","ego_lane":1,"target_lane":1,"ref":{"x0":-900.000,"y0":4.000,"heading":0.000000},"trajectory":[],"corridor":[],"voxels":[]}
+{"type":"step","step":2,"t":0.400,"v":[[0,106.000,4.000,0.0000,15.000],[7,134.800,4.000,0.0000,12.000],[5,254.000,4.000,0.0000,10.000]]}
+{"type":"collision","step":2,"t":0.400,"a":0,"b":7}
+{"type":"end","step":2,"t":0.400,"ego_collisions":1}
+)";
+
+LoadOptions no_csv() {
+  LoadOptions o;
+  o.auto_cycles_csv = false;
+  return o;
+}
+
+// ------------------------------------------------------------------ the hand-written log
+
+TEST(ReportLoad, MiniLogCounts) {
+  const Episode e = parse_episode(kMiniLog, "mini.jsonl", no_csv());
+  EXPECT_EQ(e.kind, "closed_loop");
+  EXPECT_EQ(e.road.kind, "straight");
+  EXPECT_EQ(e.road.lanes, 3);
+  ASSERT_EQ(e.vehicles.size(), 4u);
+  EXPECT_EQ(e.vehicles[0].role, "ego");
+  EXPECT_EQ(e.vehicles[1].id, 7);
+  EXPECT_DOUBLE_EQ(e.vehicles[0].length, 4.88);
+  ASSERT_EQ(e.frames.size(), 3u);
+  EXPECT_EQ(e.frames[0].poses.size(), 4u);
+  EXPECT_EQ(e.frames[2].poses.size(), 3u);  // vehicle 9 left
+  ASSERT_EQ(e.cycles.size(), 2u);
+  EXPECT_EQ(e.cycles[0].frame, 0);
+  EXPECT_EQ(e.cycles[1].frame, 1);
+  EXPECT_TRUE(e.cycles[0].has_detail);
+  EXPECT_FALSE(e.cycles[1].has_detail);
+  EXPECT_EQ(e.cycles[1].status, "all_candidates_failed");
+  EXPECT_TRUE(e.cycles[1].fallback);
+  EXPECT_EQ(e.cycles[0].sequence.size(), 2u);
+  EXPECT_EQ(e.cycles[0].corridor.size(), 2u);
+  EXPECT_FALSE(e.cycles[0].has_all_voxels);
+  EXPECT_TRUE(e.cycles[0].candidates.empty());
+  ASSERT_EQ(e.collisions.size(), 1u);
+  EXPECT_EQ(e.collisions[0].b, 7);
+  // The limits of the log's method with the road's speed limit.
+  EXPECT_DOUBLE_EQ(e.limits.v_max, 20.0);
+  EXPECT_DOUBLE_EQ(e.limits.j_d_max, PlannerParams{}.j_d_max);
+}
+
+TEST(ReportLoad, MiniLogFrenetAgentsAndLanes) {
+  const Episode e = parse_episode(kMiniLog, "mini.jsonl", no_csv());
+  const CycleView& c = e.cycles[0];
+  EXPECT_DOUBLE_EQ(c.ego_s, 1000.0);  // x - x0 = 100 + 900
+  EXPECT_DOUBLE_EQ(c.ego_d, 0.0);
+  // Ego lane 1 of 3: all three neighbours exist; bands of 4 m around 0, +-4.
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_TRUE(c.lanes[static_cast<std::size_t>(k)].exists) << k;
+    EXPECT_EQ(c.lanes[static_cast<std::size_t>(k)].lane_index, k);
+    EXPECT_DOUBLE_EQ(c.lanes[static_cast<std::size_t>(k)].centre, (k - 1) * 4.0);
+  }
+  // Vehicle 5 is 150 m ahead: beyond the agent range. 7 in C ahead, 9 in L behind.
+  ASSERT_EQ(c.agents.size(), 2u);
+  const AgentView& a7 = c.agents[0];
+  EXPECT_EQ(a7.id, 7);
+  EXPECT_DOUBLE_EQ(a7.s, 1030.0);
+  EXPECT_DOUBLE_EQ(a7.speed, 12.0);
+  EXPECT_FALSE(a7.in_lane[0]);
+  EXPECT_TRUE(a7.in_lane[1]);
+  EXPECT_FALSE(a7.in_lane[2]);
+  EXPECT_FALSE(a7.ignored_in_current);
+  const AgentView& a9 = c.agents[1];
+  EXPECT_EQ(a9.id, 9);
+  EXPECT_DOUBLE_EQ(a9.d, 4.0);
+  EXPECT_TRUE(a9.in_lane[2]);
+  EXPECT_FALSE(a9.in_lane[1]);
+  EXPECT_TRUE(c.agents_reconstructed);
+}
+
+TEST(ReportLoad, MiniLogDerivativesByFiniteDifferences) {
+  const Episode e = parse_episode(kMiniLog, "mini.jsonl", no_csv());
+  const CycleView& c = e.cycles[0];
+  EXPECT_FALSE(c.exact_derivatives);
+  ASSERT_EQ(c.trajectory.size(), 3u);
+  for (const Sample& s : c.trajectory) {
+    EXPECT_NEAR(s.s_dot, 15.0, 1e-12);
+    EXPECT_NEAR(s.d_dot, 0.0, 1e-12);
+    EXPECT_NEAR(s.s_ddot, 0.0, 1e-9);
+  }
+}
+
+TEST(ReportLoad, RejectsWhatItCannotRead) {
+  EXPECT_THROW((void)parse_episode("", "empty.json"), std::runtime_error);
+  EXPECT_THROW((void)parse_episode("{\"hello\": 1}", "other.json"), std::runtime_error);
+  EXPECT_THROW((void)parse_episode("not json", "x.txt"), std::runtime_error);
+  try {
+    (void)parse_episode("{\"type\":\"header\",\"format\":\"something-else\"}\n", "odd.jsonl");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& ex) {
+    EXPECT_NE(std::string(ex.what()).find("odd.jsonl"), std::string::npos);
+    EXPECT_NE(std::string(ex.what()).find("something-else"), std::string::npos);
+  }
+  EXPECT_THROW((void)load_episode("/nonexistent/episode.jsonl"), std::runtime_error);
+}
+
+TEST(ReportData, MiniLogExportDecodes) {
+  const Episode e = parse_episode(kMiniLog, "mini.jsonl", no_csv());
+  const Json j = Json::parse(report_data_json(e));
+  EXPECT_EQ(j["format"], "asvp-report-1");
+  EXPECT_EQ(j["frames"]["n"], 3);
+  // Tracks: one per vehicle, each as long as the frames it appears in: 3 + 3 + 2 + 3 poses.
+  std::size_t poses = 0;
+  for (const Json& t : j["frames"]["tracks"]) {
+    const auto x = ints(t[2].get<std::string>(), true);
+    EXPECT_EQ(x.size(), ints(t[5].get<std::string>(), true).size());
+    poses += x.size();
+  }
+  EXPECT_EQ(j["frames"]["tracks"].size(), 4u);
+  EXPECT_EQ(poses, 11u);
+  // Vehicle 7 at 130, 132.4, 134.8 m, in cm.
+  const Json& t7 = j["frames"]["tracks"][1];
+  EXPECT_EQ(t7[0], 1);
+  EXPECT_EQ(ints(t7[2].get<std::string>(), true), (std::vector<long long>{13000, 13240, 13480}));
+  EXPECT_EQ(j["cycles"]["n"], 2);
+  EXPECT_EQ(ints(j["cycles"]["detail"].get<std::string>(), false), (std::vector<long long>{1, 0}));
+  ASSERT_EQ(j["details"].size(), 1u);
+  const Json& d = j["details"][0];
+  EXPECT_EQ(d["c"], 0);
+  EXPECT_EQ(ints(d["seq"].get<std::string>(), false).size(), 2u * 11u);
+  const auto cor = ints(d["cor"].get<std::string>(), false);
+  ASSERT_EQ(cor.size(), 2u * 11u);
+  // Second corridor box: C, layer 1, 0.4-0.9 s, s 2-15 m from s0, d +-1.05 m.
+  EXPECT_EQ(std::vector<long long>(cor.begin() + 11, cor.begin() + 19),
+            (std::vector<long long>{1, 1, 400, 900, 2000, 15000, -1050, 1050}));
+  EXPECT_TRUE(d["vox"].is_null());
+  EXPECT_TRUE(d["cand"].is_null());
+  const auto agents = ints(d["agents"].get<std::string>(), false);
+  ASSERT_EQ(agents.size(), 2u * 7u);
+  EXPECT_EQ(agents[0], 7);
+  EXPECT_EQ(agents[1], 30000);  // 30 m ahead
+  EXPECT_EQ(agents[6], 2);      // lane C
+  EXPECT_EQ(agents[7 + 6], 4);  // lane L
+  const auto traj_s = ints(d["traj"][1].get<std::string>(), true);
+  EXPECT_EQ(traj_s, (std::vector<long long>{0, 3000, 6000}));
+  EXPECT_EQ(j["collisions"].size(), 1u);
+  EXPECT_EQ(j["selected"], 0);
+}
+
+TEST(ReportData, DetailEveryKeepsTheSelectedCycle) {
+  const Episode e = parse_episode(kMiniLog, "mini.jsonl", no_csv());
+  ReportOptions o;
+  o.detail_every = 5;
+  const Json j = Json::parse(report_data_json(e, o));
+  EXPECT_EQ(j["detail_every"], 5);
+  EXPECT_EQ(j["details"].size(), 1u);  // cycle 0: kept (0 % 5 == 0 and selected)
+}
+
+TEST(ReportHtml, SelfContainedAndSafe) {
+  const Episode e = parse_episode(kMiniLog, "mini.jsonl", no_csv());
+  const std::string html = report_html(e);
+  EXPECT_EQ(html.find("@ASVP_"), std::string::npos);
+  EXPECT_NE(html.find("<script>"), std::string::npos);
+  EXPECT_NE(html.find("asvp-report-1"), std::string::npos);
+  // No reference to anything outside the file.
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(html.find("href=\"http"), std::string::npos);
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
+  // The data block parses and holds no "</" that would end the script element.
+  const std::string open = "<script type=\"application/json\" id=\"asvp-data\">";
+  const std::size_t a = html.find(open);
+  ASSERT_NE(a, std::string::npos);
+  const std::size_t b = html.find("</script>", a);
+  const std::string data = html.substr(a + open.size(), b - a - open.size());
+  EXPECT_NO_THROW((void)Json::parse(data));
+  EXPECT_EQ(data.find("</"), std::string::npos);
+  EXPECT_EQ(html, report_html(parse_episode(kMiniLog, "mini.jsonl", no_csv())));  // deterministic
+}
+
+TEST(ReportHtml, MessagesAreEscaped) {
+  std::string log = kMiniLog;
+  const std::string from = "\"status\":\"all_candidates_failed\"";
+  log.replace(log.find(from), from.size(), from + ",\"message\":\"</script><b>x</b> & \\\"q\\\"\"");
+  const Episode e = parse_episode(log, "mini.jsonl", no_csv());
+  EXPECT_EQ(e.cycles[1].message, "</script><b>x</b> & \"q\"");
+  const std::string html = report_html(e);
+  EXPECT_EQ(count_of(html, "</script>"), 2u);  // the two of the template only
+  const Json j = Json::parse(report_data_json(e));
+  bool found = false;
+  for (const Json& m : j["cycles"]["messages"]) found = found || m == "</script><b>x</b> & \"q\"";
+  EXPECT_TRUE(found);
+}
+
+// ------------------------------------------------------------------ derived series
+
+TEST(ReportAnalysis, FiniteDifferencesOfPolynomials) {
+  // s = 2 t + 0.5 t^2 (s_dot = 2 + t, s_ddot = 1), d = 0.1 t^3 (d_jerk = 0.6), every 0.2 s.
+  std::vector<Sample> samples;
+  for (int k = 0; k <= 25; ++k) {
+    Sample p;
+    p.t = 0.2 * k;
+    p.s = 2 * p.t + 0.5 * p.t * p.t;
+    p.d = 0.1 * p.t * p.t * p.t;
+    p.speed = std::hypot(2 + p.t, 0.3 * p.t * p.t);
+    samples.push_back(p);
+  }
+  // A duplicate sample at the end (Trajectory::sample always includes the duration).
+  samples.push_back(samples.back());
+  samples.back().t += 1e-9;
+  finite_difference_derivatives(samples);
+  ASSERT_EQ(samples.size(), 26u);
+  for (std::size_t i = 3; i + 3 < samples.size(); ++i) {
+    const double t = samples[i].t;
+    EXPECT_NEAR(samples[i].s_dot, 2 + t, 1e-9) << t;
+    EXPECT_NEAR(samples[i].d_dot, 0.3 * t * t, 0.3 * 0.04 / 3 + 1e-9) << t;  // central: + h^2 d'''/6
+    EXPECT_NEAR(samples[i].s_ddot, 1.0, 1e-9) << t;
+    EXPECT_NEAR(samples[i].d_ddot, 0.6 * t, 1e-6) << t;
+    EXPECT_NEAR(samples[i].s_jerk, 0.0, 1e-6) << t;
+    EXPECT_NEAR(samples[i].d_jerk, 0.6, 1e-6) << t;
+  }
+}
+
+TEST(ReportAnalysis, LaneChangesAndFollowingFromFrames) {
+  // Ego drives from lane 0 to lane 1 (y 0 -> 4) between t = 2 and 4 s at 10 m/s; a vehicle
+  // 20 m ahead in lane 0 at the same speed (time gap 1.5 s < 3 s) until the ego leaves.
+  std::string log =
+      R"({"type":"header","format":"asvp-closed-loop-episode-1","seed":0,"method":"asvp","lanes":2,"lane_width":4.0,"speed_limit":20.0,"vehicles":[{"id":0,"length":5.0,"width":2.0},{"id":1,"length":5.0,"width":2.0}]})"
+      "\n";
+  for (int k = 0; k <= 30; ++k) {
+    const double t = 0.2 * k;
+    const double y = t < 2.0 ? 0.0 : t > 4.0 ? 4.0 : 2.0 * (t - 2.0);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, R"({"type":"step","step":%d,"t":%.3f,"v":[[0,%.3f,%.3f,0,10],[1,%.3f,0,0,10]]})", k, t,
+                  10 * t, y, 25 + 10 * t);
+    log += std::string(buf) + "\n";
+  }
+  const Episode e = parse_episode(log, "lc.jsonl", no_csv());
+  ASSERT_EQ(e.run.t.size(), 31u);
+  EXPECT_NEAR(e.run.v_lon[10], 10.0, 1e-9);
+  EXPECT_NEAR(e.run.v_lat[15], 2.0, 1e-9);
+  ASSERT_EQ(e.run.lane_changes.size(), 1u);
+  EXPECT_EQ(e.run.lane_changes[0].from, 0);
+  EXPECT_EQ(e.run.lane_changes[0].to, 1);
+  EXPECT_NEAR(e.run.lane_changes[0].t, 3.6, 1e-9);  // first |y - 4| < 1 m: y = 3.2 at 3.6 s
+  ASSERT_EQ(e.run.following.size(), 1u);
+  EXPECT_NEAR(e.run.following[0][0], 0.0, 1e-9);
+  // Lateral overlap ends when |dy| >= 2 m: y = 2 at t = 3 s, the last following frame is 2.8 s.
+  EXPECT_NEAR(e.run.following[0][1], 2.8, 1e-9);
+}
+
+// ------------------------------------------------------------------ a real closed-loop log
+
+struct Generated {
+  std::string log;
+  Json header;
+  std::vector<Json> steps, cycles;
+};
+
+const Generated& generated() {
+  static const Generated g = [] {
+    Generated out;
+    ClosedLoopConfig config;
+    config.sim.vehicles = 12;
+    config.minutes = 20.0 / 60.0;
+    PlannerController controller(*config.planner_params(), config);
+    std::ostringstream episode;
+    (void)run_closed_loop(config, 1, controller, &episode);
+    out.log = episode.str();
+    std::istringstream in(out.log);
+    std::string line;
+    while (std::getline(in, line)) {
+      const Json j = Json::parse(line);
+      if (j["type"] == "header") out.header = j;
+      if (j["type"] == "step") out.steps.push_back(j);
+      if (j["type"] == "cycle") out.cycles.push_back(j);
+    }
+    return out;
+  }();
+  return g;
+}
+
+TEST(ReportClosedLoop, CountsMatchTheLog) {
+  const Generated& g = generated();
+  ASSERT_FALSE(g.cycles.empty());
+  const Episode e = parse_episode(g.log, "episode_seed1.jsonl", no_csv());
+  EXPECT_EQ(e.vehicles.size(), g.header["vehicles"].size());
+  ASSERT_EQ(e.frames.size(), g.steps.size());
+  ASSERT_EQ(e.cycles.size(), g.cycles.size());
+  for (std::size_t k = 0; k < g.steps.size(); ++k) EXPECT_EQ(e.frames[k].poses.size(), g.steps[k]["v"].size());
+  for (std::size_t k = 0; k < g.cycles.size(); ++k) {
+    const CycleView& c = e.cycles[k];
+    EXPECT_EQ(c.sequence.size(), g.cycles[k]["voxels"].size()) << k;
+    EXPECT_EQ(c.corridor.size(), g.cycles[k]["corridor"].size()) << k;
+    EXPECT_EQ(c.trajectory.size(), g.cycles[k]["trajectory"].size()) << k;
+    EXPECT_EQ(c.behavior, g.cycles[k]["behavior"].get<std::string>());
+    ASSERT_GE(c.frame, 0);
+    EXPECT_EQ(e.frames[static_cast<std::size_t>(c.frame)].step, g.cycles[k]["step"].get<long>());
+  }
+  // The page gets every cycle, every pose, and the boxes of every cycle.
+  const Json j = Json::parse(report_data_json(e));
+  EXPECT_EQ(j["cycles"]["n"].get<std::size_t>(), g.cycles.size());
+  std::size_t poses = 0, expected_poses = 0;
+  for (const Json& t : j["frames"]["tracks"]) poses += ints(t[2].get<std::string>(), true).size();
+  for (const Json& s : g.steps) expected_poses += s["v"].size();
+  EXPECT_EQ(poses, expected_poses);
+  std::size_t boxes = 0, expected_boxes = 0;
+  for (const Json& d : j["details"]) boxes += ints(d["seq"].get<std::string>(), false).size() / 11;
+  for (const Json& c : g.cycles) expected_boxes += c["voxels"].size();
+  EXPECT_EQ(boxes, expected_boxes);
+  // The run series covers every frame.
+  EXPECT_EQ(ints(j["run"]["t"].get<std::string>(), true).size(), g.steps.size());
+}
+
+TEST(ReportClosedLoop, DeterministicHtmlAndFigures) {
+  const Generated& g = generated();
+  const Episode a = parse_episode(g.log, "episode_seed1.jsonl", no_csv());
+  const Episode b = parse_episode(g.log, "episode_seed1.jsonl", no_csv());
+  EXPECT_EQ(report_html(a), report_html(b));
+  const int cycle = default_cycle(a);
+  ASSERT_GE(cycle, 0);
+  EXPECT_EQ(st_dt_svg(a, cycle), st_dt_svg(b, cycle));
+  EXPECT_EQ(run_speed_svg(a), run_speed_svg(b));
+}
+
+TEST(ReportClosedLoop, FiguresHoldTheElementsOfTheCycle) {
+  const Generated& g = generated();
+  const Episode e = parse_episode(g.log, "episode_seed1.jsonl", no_csv());
+  const int cycle = default_cycle(e);
+  ASSERT_GE(cycle, 0);
+  const Json& c = g.cycles[static_cast<std::size_t>(cycle)];
+  const std::string st = st_dt_svg(e, cycle);
+  EXPECT_EQ(count_of(st, "class='voxel'"), c["voxels"].size());
+  EXPECT_EQ(count_of(st, "class='corridor'"), c["corridor"].size());
+  EXPECT_EQ(count_of(st, "class='plan'"), 3u + 1u);  // s(t) in three lanes, d(t)
+  const std::string bev = birdseye_svg(e, cycle);
+  std::size_t frame = 0;
+  for (std::size_t k = 0; k < g.steps.size(); ++k)
+    if (g.steps[k]["step"] == c["step"]) frame = k;
+  EXPECT_EQ(count_of(bev, "class='vehicle'"), g.steps[frame]["v"].size());
+  EXPECT_EQ(count_of(bev, "class='trajectory'"), 1u);
+  const std::string prof = profiles_svg(e, cycle);
+  EXPECT_EQ(count_of(prof, "class='limit'"), 12u);  // two per panel
+  EXPECT_EQ(count_of(prof, "class='curve'"), 6u);
+}
+
+// ------------------------------------------------------------------ a plan result
+
+TEST(ReportPlan, ResultJsonCounts) {
+  const auto snap = data::load_snapshot(std::string(ASVP_SOURCE_DIR) + "/examples/02_slow_leader_free_left.json");
+  ASSERT_TRUE(snap) << snap.error().message;
+  Planner planner(snap->params);
+  const PlanResult r = planner.plan(snap->input);
+  ASSERT_TRUE(r.has_trajectory());
+  data::ResultJsonOptions jo;
+  jo.s_offset = snap->s_offset;
+  const Episode e = parse_episode(data::result_to_json(r, jo), "result.json", no_csv());
+  EXPECT_EQ(e.kind, "plan");
+  ASSERT_EQ(e.cycles.size(), 1u);
+  const CycleView& c = e.cycles[0];
+  std::size_t voxels = 0;
+  for (const auto& layer : r.voxels.layers) voxels += layer.voxels.size();
+  EXPECT_TRUE(c.has_all_voxels);
+  EXPECT_EQ(c.voxels.size(), voxels);
+  EXPECT_EQ(c.agents.size(), r.scene.agents.size());
+  EXPECT_EQ(e.vehicles.size(), r.scene.agents.size() + 1);
+  ASSERT_EQ(c.candidates.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(c.candidates[k].failure, to_string(r.candidates[k].failure));
+    EXPECT_EQ(c.candidates[k].reason, r.candidates[k].reason);
+  }
+  const Candidate& chosen = r.candidates[static_cast<std::size_t>(r.behavior)];
+  ASSERT_TRUE(chosen.sequence.has_value());
+  EXPECT_EQ(c.sequence.size(), chosen.sequence->voxels.size());
+  EXPECT_EQ(c.corridor.size(), chosen.corridor.segments.size());
+  EXPECT_TRUE(c.exact_derivatives);
+  // The prediction "replay": one frame per 0.2 s of the plan, every vehicle in each.
+  EXPECT_EQ(e.frames.size(), static_cast<std::size_t>(std::floor(r.trajectory.duration() / 0.2 + 1e-9)) + 1);
+  for (const Frame& f : e.frames) EXPECT_EQ(f.poses.size(), r.scene.agents.size() + 1);
+  // Exported: every voxel, every candidate.
+  const Json j = Json::parse(report_data_json(e));
+  ASSERT_EQ(j["details"].size(), 1u);
+  EXPECT_EQ(ints(j["details"][0]["vox"].get<std::string>(), false).size(), 11 * voxels);
+  EXPECT_EQ(j["details"][0]["cand"].size(), 3u);
+  const std::string st = st_dt_svg(e, 0);
+  EXPECT_EQ(count_of(st, "class='voxel'"), voxels);
+  EXPECT_EQ(count_of(st, "class='seq'"), chosen.sequence->voxels.size());
+}
+
+}  // namespace
+}  // namespace asvp::eval::report
