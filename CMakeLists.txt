@@ -81,3 +81,9 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/asvpConfigVersion.c
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/asvpConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/asvpConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/asvp)
+
+# ---------------------------------------------------------------- robustness tools
+# libFuzzer targets (with CC=clang CXX=clang++) and the soak driver; see fuzz/CMakeLists.txt.
+if(ASVP_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

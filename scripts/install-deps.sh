@@ -5,9 +5,10 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev coinor-libclp-dev
-  nlohmann-json3-dev libcli11-dev libfmt-dev libpugixml-dev
+  nlohmann-json3-dev libcli11-dev libfmt-dev libpugixml-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-dev python3-numpy python3-pytest pybind11-dev
+  chromium
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -31,6 +31,42 @@ for _name in ("data", "sim", "eval"):
 del _name
 
 
+def _make_int_like(enum_type):
+    """pybind11 compares the members of an `enum class` only with members of the same enum; make
+    them compare (==, !=, <, <=, >, >=) with ints as well, like IntEnum members do, keeping
+    hash(member) == hash(int(member))."""
+    def key(other):
+        if isinstance(other, enum_type):
+            return int(other)
+        if isinstance(other, int):
+            return other
+        return None
+
+    def comparison(op):
+        def method(self, other):
+            k = key(other)
+            return NotImplemented if k is None else op(int(self), k)
+        method.__name__ = op.__name__
+        return method
+
+    import operator
+    for name in ("eq", "ne", "lt", "le", "gt", "ge"):
+        setattr(enum_type, "__%s__" % name, comparison(getattr(operator, name)))
+    enum_type.__hash__ = lambda self: hash(int(self))
+
+
+def _enums(module):
+    for value in vars(module).values():
+        if isinstance(value, type) and hasattr(value, "__members__") and hasattr(value, "__int__"):
+            yield value
+
+
+for _module in [_asvp] + [getattr(_asvp, n) for n in ("data", "sim", "eval") if hasattr(_asvp, n)]:
+    for _enum in _enums(_module):
+        _make_int_like(_enum)
+del _module, _enum
+
+
 def to_dict(value):
     """A plain-Python copy of a bound struct (recursively, by its ``_fields``): dicts for
     structs, lists for tuples, enums and numbers as they are. Handy for printing or JSON."""

@@ -78,7 +78,7 @@ def from_asvp_point(x: float, y: float) -> np.ndarray:
 
 
 def _wrap(angle: float) -> float:
-    return math.atan2(math.sin(angle), math.cos(angle))
+    return _core.wrap_angle(angle)
 
 
 def to_asvp_heading(heading: float) -> float:

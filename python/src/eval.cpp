@@ -28,8 +28,15 @@ namespace {
 class PyCycleController : public CycleController {
 public:
   sim::EgoCommand plan(const sim::SimSnapshot& snapshot, CycleRecord& record, bool detail) override {
+    py::gil_scoped_acquire gil;
+    py::function override = py::get_override(static_cast<const CycleController*>(this), "plan");
+    if (!override) throw py::type_error("CycleController.plan() is not implemented");
     // &record: Python sees the runner's record itself, not a copy.
-    PYBIND11_OVERRIDE_PURE(sim::EgoCommand, CycleController, plan, snapshot, &record, detail);
+    py::object command = override(snapshot, &record, detail);
+    if (!py::isinstance<sim::EgoCommand>(command))
+      throw py::type_error("CycleController.plan() must return an asvp.sim.EgoCommand, got " +
+                           describe_value(command));
+    return command.cast<sim::EgoCommand>();
   }
 };
 

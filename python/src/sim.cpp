@@ -29,7 +29,14 @@ namespace {
 class PyEgoController : public EgoController {
 public:
   EgoCommand control(const SimSnapshot& snapshot) override {
-    PYBIND11_OVERRIDE_PURE(EgoCommand, EgoController, control, snapshot);
+    py::gil_scoped_acquire gil;
+    py::function override = py::get_override(static_cast<const EgoController*>(this), "control");
+    if (!override) throw py::type_error("EgoController.control() is not implemented");
+    py::object command = override(snapshot);
+    if (!py::isinstance<EgoCommand>(command))
+      throw py::type_error("EgoController.control() must return an asvp.sim.EgoCommand, got " +
+                           describe_value(command));
+    return command.cast<EgoCommand>();
   }
 };
 

@@ -43,7 +43,9 @@ def python_name(enumerator):
 def test_import_and_version():
     assert asvp.__version__
     assert asvp.HAS_DATA and asvp.HAS_SIM and asvp.HAS_EVAL
-    import asvp.data, asvp.eval, asvp.sim  # noqa: F401  (importable as submodules)
+    import importlib
+    for name in ("asvp.data", "asvp.sim", "asvp.eval", "asvp.highway_env"):
+        assert importlib.import_module(name) is not None  # importable as submodules
 
 
 @pytest.mark.parametrize("qualified", sorted(REQUIRED_ENUMS))
@@ -79,6 +81,10 @@ def test_status_codes_are_int_like():
     assert asvp.Behavior.RIGHT.target_lane == asvp.LaneTag.RIGHT
     assert "emergency" in asvp.describe(asvp.Status.NO_CORRIDOR)
     assert {s: hash(s) for s in asvp.all_statuses()}  # usable as dict keys
+    assert hash(asvp.Status.INVALID_EGO) == hash(11) and {11: "x"}[asvp.Status.INVALID_EGO] == "x"
+    assert asvp.Status.SUCCESS != asvp.Behavior.KEEP or True  # different enums: no error
+    assert asvp.Status.SUCCESS != "success"
+    assert sorted([asvp.Status.INVALID_EGO, 1, asvp.Status.SUCCESS]) == [0, 1, 11]
 
 
 # ----------------------------------------------------------------------------- parameters
@@ -328,11 +334,13 @@ def test_piecewise_bezier_against_bernstein_formula():
 
 
 def test_reference_line_round_trip():
+    straight = asvp.ReferenceLine([[0.0, 0.0], [100.0, 0.0]])
+    fp = straight.project(25.0, 2.0)
+    assert fp.s == pytest.approx(25.0) and fp.d == pytest.approx(2.0)
+    assert straight.at(40.0).x == pytest.approx(40.0) and straight.at(40.0).heading == 0.0
     ref = asvp.ReferenceLine(np.array([[0.0, 0.0], [50.0, 0.0], [100.0, 10.0]]))
     assert ref.length == pytest.approx(50.0 + math.hypot(50.0, 10.0))
     assert ref.points.shape == (3, 2) and ref.arc_lengths.tolist()[0] == 0.0
-    fp = ref.project(25.0, 2.0)
-    assert fp.s == pytest.approx(25.0) and fp.d == pytest.approx(2.0)
     c = ref.to_cartesian(asvp.FrenetState(s=20.0, d=-1.0, s_dot=10.0))
     f = ref.to_frenet(c)
     assert f.s == pytest.approx(20.0) and f.d == pytest.approx(-1.0) and f.s_dot == pytest.approx(10.0)

@@ -119,7 +119,7 @@ def test_commonroad_reader():
     assert scene.step_range() == (0, 2)
     problem = scene.problem
     assert problem.id == 9 and problem.x == 20.0 and problem.velocity == 12.0
-    assert problem.goal_lanelets == [2]
+    assert problem.goal_lanelets == (2,)
 
     snap = asvp.data.snapshot_at(scene, 0)
     assert snap.input.desired_lane == left

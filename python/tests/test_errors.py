@@ -85,11 +85,16 @@ def test_data_errors_raise_data_error():
         asvp.data.parse_commonroad("<commonRoad", "inline.xml")
 
 
+class Idle(asvp.sim.EgoController):
+    def control(self, snapshot):
+        return asvp.sim.EgoCommand()
+
+
 def test_type_errors_of_functions():
     with pytest.raises(TypeError):
         asvp.data.parse_snapshot(42)
     with pytest.raises(TypeError, match="Simulator"):
-        asvp.sim.run("not a simulator", None)
+        asvp.sim.run("not a simulator", Idle())
     with pytest.raises(TypeError, match="CycleController"):
         asvp.eval.run_closed_loop(asvp.eval.ClosedLoopConfig(minutes=0.01), 0, controller=42)
 
@@ -101,3 +106,27 @@ def test_value_errors_of_the_simulator_and_runner():
         asvp.eval.run_closed_loop(asvp.eval.ClosedLoopConfig(method="no_such_method", minutes=0.01), 0)
     with pytest.raises(ValueError):
         asvp.sim.Simulator(asvp.sim.SimConfig(), [])
+
+
+def test_python_controller_errors_reach_python():
+    config = asvp.eval.ClosedLoopConfig(minutes=0.02)
+    config.sim.vehicles = 3
+
+    class Raises(asvp.eval.CycleController):
+        def plan(self, snapshot, record, detail):
+            raise KeyError("from the controller")
+
+    class WrongReturn(asvp.eval.CycleController):
+        def plan(self, snapshot, record, detail):
+            return 42
+
+    class WrongControl(asvp.sim.EgoController):
+        def control(self, snapshot):
+            return None
+
+    with pytest.raises(KeyError, match="from the controller"):
+        asvp.eval.run_closed_loop(config, 0, Raises())
+    with pytest.raises(TypeError, match="must return an asvp.sim.EgoCommand, got int 42"):
+        asvp.eval.run_closed_loop(config, 0, WrongReturn())
+    with pytest.raises(TypeError, match="EgoController.control"):
+        asvp.sim.run(asvp.sim.Simulator(asvp.sim.SimConfig(vehicles=0, duration=1.0)), WrongControl())

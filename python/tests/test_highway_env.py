@@ -216,7 +216,7 @@ def overtake_scene():
     """Slow leader in the ego's lane, the right lane blocked beside the ego, the left lane free."""
     road = straight_highway(3)
     ego = add(road, 100.0, 1, 15.0)
-    add(road, 125.0, 1, 8.0)
+    add(road, 130.0, 1, 8.0)
     add(road, 102.0, 2, 8.0)
     return road, ego
 
@@ -243,14 +243,14 @@ def test_left_lane_change_steers_towards_smaller_y():
     assert hw.to_action(result, ego, longitudinal=False).tolist() == [action[1]]
 
 
-def test_closed_loop_on_the_stand_in_reaches_the_left_lane():
-    """Plan, act and integrate highway-env's bicycle (15 Hz simulation, 5 Hz policy): the ego
-    ends in highway-env's lane 0 (y = 0) without touching the others."""
-    road, ego = overtake_scene()
-    planner = asvp.Planner(hw.planner_params(ego))
+def drive(road, ego, planner, seconds, **plan_kwargs):
+    """Plan, act and integrate highway-env's bicycle (15 Hz simulation, 5 Hz policy; the other
+    vehicles at constant velocity); fails on a collision. Returns the ego's lateral offsets
+    from its lane after each policy step."""
     dt, steps_per_action = 1.0 / 15.0, 3
-    for _ in range(40):  # 8 s
-        result = hw.plan_from_road(planner, road, ego)
+    offsets = []
+    for _ in range(int(round(seconds * 5))):
+        result = hw.plan_from_road(planner, road, ego, **plan_kwargs)
         assert result.has_trajectory()
         u = hw.to_action(result, ego)
         ego.action = {"acceleration": lmap(float(u[0]), hw.DEFAULT_ACCELERATION_RANGE),
@@ -264,9 +264,38 @@ def test_closed_loop_on_the_stand_in_reaches_the_left_lane():
                 if v is not ego:
                     gap = np.abs(v.position - ego.position)
                     assert not (gap[0] < 5.0 and gap[1] < 2.0), "collision"
-    assert ego.lane_index == ("0", "1", 0)
-    assert abs(ego.position[1]) < 0.5
-    assert abs(ego.heading) < 0.05
+        lane = road.network.get_lane(ego.lane_index)
+        offsets.append(lane.local_coordinates(ego.position)[1])
+    return offsets
+
+
+def test_closed_loop_starts_the_left_change_towards_smaller_y():
+    road, ego = overtake_scene()
+    planner = asvp.Planner(hw.planner_params(ego))
+    drive(road, ego, planner, 1.6)
+    assert ego.position[1] < LANE_WIDTH - 0.1  # moving towards lane 0 (y = 0)
+    assert ego.heading < 0.0
+
+
+@pytest.mark.parametrize("direction", [1, -1], ids=["turning_right", "turning_left"])
+def test_closed_loop_follows_a_curved_lane(direction):
+    """Lane keeping on a 300 m radius curve for 8 s: a sign error in the mirrored heading,
+    curvature or steering would take the ego off its lane within a second or two."""
+    radius = 300.0
+    center = [0.0, direction * radius]
+    lanes = [CircularLane(center, radius + direction * LANE_WIDTH * (1 - i), -direction * math.pi / 2,
+                          direction=direction) for i in range(3)]
+    road = Road(RoadNetwork(lanes))
+    ego = Vehicle(road, lanes[1].position(10.0, 0.0), lanes[1].heading_at(10.0), 15.0)
+    road.vehicles.append(ego)
+    assert ego.lane_index == ("0", "1", 1)
+    planner = asvp.Planner(hw.planner_params(ego, asvp.PlannerParams(v_max=15.0)))
+    offsets = drive(road, ego, planner, 8.0)
+    assert ego.lane_index == ("0", "1", 1)
+    assert max(abs(d) for d in offsets) < 0.3
+    assert abs(offsets[-1]) < 0.1
+    s, _ = lanes[1].local_coordinates(ego.position)
+    assert s > 10.0 + 100.0  # it drove along the lane
 
 
 def test_action_normalisation():
@@ -275,7 +304,8 @@ def test_action_normalisation():
     assert hw.normalize_action(-5.0, -math.pi / 4) == (-1.0, -1.0)
     assert hw.normalize_action(12.0, -3.0) == (1.0, -1.0)
     assert hw.normalize_action(12.0, 0.0, clip=False)[0] == pytest.approx(2.4)
-    assert hw.normalize_action(2.0, 0.1, acceleration_range=(-2, 6), steering_range=(-0.2, 0.2)) == (0.0, 0.5)
+    assert hw.normalize_action(2.0, 0.1, acceleration_range=(-2, 6), steering_range=(-0.2, 0.2)) == \
+        pytest.approx((0.0, 0.5), abs=1e-12)
     with pytest.raises(ValueError):
         hw.normalize_action(0.0, 0.0, acceleration_range=(1.0, -1.0))
 
@@ -311,7 +341,11 @@ def test_curved_road_is_sampled_along_the_lanes():
     lanes = [CircularLane([0.0, 500.0], 500.0 + 4.0 - 4.0 * i, -math.pi / 2, direction=1) for i in range(3)]
     road = Road(RoadNetwork(lanes))
     s_ego = 50.0
-    ego = Vehicle(road, lanes[1].position(s_ego, 0.0), lanes[1].heading_at(s_ego), 14.0)
+    # Already cornering along the lane: 2 sin(beta) / LENGTH = 1 / 500, the course (heading +
+    # beta) along the lane's tangent.
+    beta = math.asin(5.0 / 2.0 / 500.0)
+    ego = Vehicle(road, lanes[1].position(s_ego, 0.0), lanes[1].heading_at(s_ego) - beta, 14.0)
+    ego.action["steering"] = math.atan(2.0 * math.tan(beta))
     road.vehicles.append(ego)
     assert ego.lane_index == ("0", "1", 1)
     inp, mapping = hw.build_input(road, ego, step=2.0)

@@ -89,20 +89,10 @@ Eigen::MatrixXd bernstein_gram(int degree) {
   return gram;
 }
 
-double bezier_value(const double* control_points, int count, double x) {
-  if (control_points == nullptr || count <= 0) {
-    return 0.0;
-  }
-  constexpr int kStack = 16;
-  std::array<double, kStack> stack{};
-  std::vector<double> heap;
-  double* work = stack.data();
-  if (count > kStack) {
-    heap.assign(control_points, control_points + count);
-    work = heap.data();
-  } else {
-    std::copy(control_points, control_points + count, work);
-  }
+namespace {
+
+/// De Casteljau in place on `work` (count values).
+double de_casteljau(double* work, int count, double x) {
   const double y = 1.0 - x;
   for (int level = count - 1; level > 0; --level) {
     for (int k = 0; k < level; ++k) {
@@ -110,6 +100,23 @@ double bezier_value(const double* control_points, int count, double x) {
     }
   }
   return work[0];
+}
+
+}  // namespace
+
+double bezier_value(const double* control_points, int count, double x) {
+  if (control_points == nullptr || count <= 0) {
+    return 0.0;
+  }
+  constexpr int kStack = 16;
+  if (count > kStack) {
+    std::vector<double> heap(control_points, control_points + count);
+    return de_casteljau(heap.data(), count, x);
+  }
+  // Only the first `count` entries are written and read: no initialisation needed.
+  std::array<double, kStack> stack;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  std::copy(control_points, control_points + count, stack.data());
+  return de_casteljau(stack.data(), count, x);
 }
 
 PiecewiseBezier::PiecewiseBezier(std::vector<double> knots, std::vector<double> control_points) {
@@ -204,17 +211,28 @@ void CurveCache::assign(const PiecewiseBezier& curve) {
 }
 
 double CurveCache::evaluate(double t, int order) const {
+  double value = 0.0;
+  evaluate_orders(t, order, order + 1, &value);
+  return value;
+}
+
+void CurveCache::evaluate_orders(double t, int first, int last, double* out) const {
   if (segments_ <= 0) {
-    return 0.0;
+    std::fill(out, out + (last - first), 0.0);
+    return;
   }
-  // PiecewiseBezier::segment_at and evaluate, on the stored derivative control points.
+  // PiecewiseBezier::segment_at and evaluate, on the stored derivative control points; the
+  // segment and its local time are found once for all orders.
   const auto it = std::upper_bound(knots_.begin(), knots_.end(), t);
   const int segment = std::clamp(static_cast<int>(it - knots_.begin()) - 1, 0, segments_ - 1);
   const auto i = static_cast<std::size_t>(segment);
   const double lt = knots_[i];
   const double duration = knots_[i + 1] - lt;
-  return bezier_value(derived_[i][static_cast<std::size_t>(order)].data(),
-                      kBezierControlPoints - order, (t - lt) / duration);
+  const double x = (t - lt) / duration;
+  for (int order = first; order < last; ++order) {
+    Points work = derived_[i][static_cast<std::size_t>(order)];
+    out[order - first] = de_casteljau(work.data(), kBezierControlPoints - order, x);
+  }
 }
 
 }  // namespace detail

@@ -28,6 +28,8 @@ public:
   [[nodiscard]] int segment_count() const { return segments_; }
   /// Same value, bit for bit, as curve.evaluate(t, order) for 0 <= order < kOrders.
   [[nodiscard]] double evaluate(double t, int order) const;
+  /// evaluate(t, r) for r = first .. last - 1 into out[0 .. last - first - 1].
+  void evaluate_orders(double t, int first, int last, double* out) const;
   /// Same values as curve.derivative_control_points(segment, order) (6 - order of them).
   [[nodiscard]] const double* control_points(int segment, int order) const {
     return exact_[static_cast<std::size_t>(segment)][static_cast<std::size_t>(order)].data();

@@ -101,7 +101,7 @@ bool read_bound(const pugi::xml_node& lanelet, const char* name, std::vector<Vec
 }
 
 /// position/point, time, orientation, velocity, optional acceleration of a state element.
-bool read_state(const pugi::xml_node& s, double dt, RecordedState& out, const std::string& ctx, Reader& r) {
+bool read_state(const pugi::xml_node& s, RecordedState& out, const std::string& ctx, Reader& r) {
   const pugi::xml_node pos = s.child("position");
   if (!pos) return r.fail(ctx + ": missing element <position>");
   const pugi::xml_node pt = pos.child("point");
@@ -115,7 +115,6 @@ bool read_state(const pugi::xml_node& s, double dt, RecordedState& out, const st
   if (std::floor(t) != t || std::fabs(t) > 1e9)
     return r.fail(ctx + ": <time><exact>: expected a whole time step, got " + std::to_string(t));
   out.step = static_cast<int>(t);
-  (void)dt;
   if (!exact_number(s, "orientation", out.orientation, ctx, r)) return false;
   if (!exact_number(s, "velocity", out.velocity, ctx, r)) return false;
   if (s.child("acceleration")) {
@@ -406,12 +405,12 @@ Expected<RecordedScene> parse_document(const pugi::xml_document& doc, const std:
     const pugi::xml_node init = ob.child("initialState");
     if (!init) return make_error(origin + ": " + ctx + ": missing element <initialState>");
     RecordedState s0;
-    if (!read_state(init, scene.dt, s0, ctx + ": <initialState>", r)) return fail();
+    if (!read_state(init, s0, ctx + ": <initialState>", r)) return fail();
     v.states.push_back(s0);
     int k = 0;
     for (pugi::xml_node st = ob.child("trajectory").child("state"); st; st = st.next_sibling("state"), ++k) {
       RecordedState s;
-      if (!read_state(st, scene.dt, s, ctx + ": <trajectory> state " + std::to_string(k), r)) return fail();
+      if (!read_state(st, s, ctx + ": <trajectory> state " + std::to_string(k), r)) return fail();
       v.states.push_back(s);
     }
     std::stable_sort(v.states.begin(), v.states.end(),
@@ -430,7 +429,7 @@ Expected<RecordedScene> parse_document(const pugi::xml_document& doc, const std:
     const pugi::xml_node init = pp.child("initialState");
     if (!init) return make_error(origin + ": planningProblem " + std::to_string(p.id) + ": missing element <initialState>");
     RecordedState s;
-    if (!read_state(init, scene.dt, s, ctx, r)) return fail();
+    if (!read_state(init, s, ctx, r)) return fail();
     p.step = s.step;
     p.x = s.x;
     p.y = s.y;

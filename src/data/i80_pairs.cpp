@@ -109,9 +109,23 @@ Expected<std::vector<CarFollowingPair>> parse_i80_pairs(std::string_view text, c
       if (!(len > 0.0) || !(wid > 0.0) || !(llen > 0.0) || !(lwid > 0.0))
         return make_error(origin + ":" + std::to_string(row.line) + ": vehicle lengths and widths must be > 0");
       auto it = seen.find(id);
+      // A frame gap inside a pair (2 of the 106 shipped pairs have one) starts a new segment
+      // "<pair_id>#<k>": the replay needs consecutive frames.
+      if (it != seen.end() && it->second + 1 == pairs.size() && !pairs.back().samples.empty() &&
+          s.frame > pairs.back().samples.back().frame + 1) {
+        CarFollowingPair next = pairs.back();
+        next.samples.clear();
+        const std::size_t hash = next.pair_id.find('#');
+        const int k = hash == std::string::npos ? 2 : std::stoi(next.pair_id.substr(hash + 1)) + 1;
+        next.pair_id = id + "#" + std::to_string(k);
+        next.segment = k;
+        pairs.push_back(std::move(next));
+        it->second = pairs.size() - 1;
+      }
       if (it == seen.end()) {
         CarFollowingPair p;
         p.pair_id = id;
+        p.base_id = id;
         p.follower_id = vehicle;
         p.leader_id = leader;
         p.duration = duration;
@@ -133,7 +147,7 @@ Expected<std::vector<CarFollowingPair>> parse_i80_pairs(std::string_view text, c
       if (leader != p.leader_id)
         return make_error(csv::where(origin, row.line, "preceding") + ": " + std::to_string(leader) + " differs from pair " +
                           id + "'s leader " + std::to_string(p.leader_id));
-      if (!p.samples.empty() && s.frame != p.samples.back().frame + 1)
+      if (!p.samples.empty() && s.frame <= p.samples.back().frame)
         return make_error(csv::where(origin, row.line, "frame_id") + ": " + std::to_string(s.frame) + " does not follow " +
                           std::to_string(p.samples.back().frame));
       p.samples.push_back(s);

@@ -12,6 +12,8 @@
 #include "asvp/geometry.hpp"
 #include "asvp/trajectory_qp.hpp"
 #include "asvp/verification.hpp"
+#include "planner/fast_verification.hpp"
+#include "qp/axis_qp_builder.hpp"
 
 namespace asvp {
 
@@ -215,10 +217,28 @@ SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) 
 
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+
+// Storage of the per-candidate loop, kept between cycles (contents never carry over: every
+// field is overwritten before it is read).
+struct CandidateWorkspace {
+  Corridor full;                         // the corridor of the whole sequence
+  Corridor corridor;                     // the current length
+  Corridor local;                        // the same with s relative to the ego
+  std::vector<double> knots;             // of the current length
+  std::vector<SegmentLimits> s_limits, d_limits;
+  detail::AxisQpBuilder qp;              // the axis QPs (constant matrices kept)
+  detail::VerificationWorkspace verification;
+  std::vector<double> s_points, d_points;
+};
+
+}  // namespace
+
 struct Planner::Workspace {
   std::unique_ptr<QpSolver> solver;
   std::vector<double> knots;
   std::optional<ParamError> param_error;
+  CandidateWorkspace candidate;
 };
 
 Planner::Planner(PlannerParams params) : params_(std::move(params)), workspace_(new Workspace) {
@@ -252,11 +272,13 @@ std::optional<Behavior> desired_behavior(const Road& road, int ego_lane, int des
 // Solves one candidate with tail removal. Returns true on success.
 bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene,
                      const std::shared_ptr<const ReferenceLine>& reference,
-                     const PlannerParams& params, QpSolver& solver, StageTimings& timing) {
+                     const PlannerParams& params, QpSolver& solver, StageTimings& timing,
+                     CandidateWorkspace& ws) {
   const VoxelSequence& seq = *cand.sequence;
   auto t_build = Clock::now();
-  const Corridor full = build_corridor(voxels, seq, scene, params);
+  ws.full = build_corridor(voxels, seq, scene, params);
   timing.qp_build_us += micros_since(t_build);
+  const Corridor& full = ws.full;
   const int full_len = static_cast<int>(full.segments.size());
   const int keep_switch = seq.switch_layer >= 0 ? seq.switch_layer + 2 : 1;
   const int min_len = std::min(full_len, std::max(params.min_layers, keep_switch));
@@ -268,19 +290,26 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
   cand.failure = CandidateFailure::kQpFailed;
   for (int len = full_len; len >= min_len; --len) {
     t_build = Clock::now();
-    Corridor corridor = full;
+    Corridor& corridor = ws.corridor;
+    corridor = full;
     corridor.segments.resize(len);
-    const std::vector<double> knots = corridor_knots(corridor);
-    const auto s_limits = axis_limits(Axis::kS, knots, s0.velocity, s0.accel, params);
-    const auto d_limits = axis_limits(Axis::kD, knots, d0.velocity, d0.accel, params);
-    Corridor local = corridor;
+    std::vector<double>& knots = ws.knots;
+    knots.clear();
+    for (const CorridorSegment& seg : corridor.segments) knots.push_back(seg.lt);
+    knots.push_back(corridor.segments.back().ut);  // corridor_knots(corridor)
+    detail::axis_limits_into(Axis::kS, knots, s0.velocity, s0.accel, params, ws.s_limits);
+    detail::axis_limits_into(Axis::kD, knots, d0.velocity, d0.accel, params, ws.d_limits);
+    const auto& s_limits = ws.s_limits;
+    const auto& d_limits = ws.d_limits;
+    Corridor& local = ws.local;
+    local = corridor;
     for (CorridorSegment& seg : local.segments) {
       seg.s = {seg.s.lo - s_origin, seg.s.hi - s_origin};
       seg.alpha_s -= s_origin;
       seg.hard_front_limit -= s_origin;
     }
-    const QpProblem qs = build_axis_qp(Axis::kS, local, s0, s_limits, params);
-    const QpProblem qd = build_axis_qp(Axis::kD, corridor, d0, d_limits, params);
+    const QpProblem& qs = ws.qp.build(Axis::kS, local, s0, s_limits, params);
+    const QpProblem& qd = ws.qp.build(Axis::kD, corridor, d0, d_limits, params);
     timing.qp_build_us += micros_since(t_build);
     cand.corridor = corridor;
     cand.layers_used = len;
@@ -302,14 +331,15 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
                         : std::string("d QP ") + to_string(xd.status);
     } else {
       const auto t_verify = Clock::now();
-      auto to_vector = [](const Eigen::VectorXd& x) {
-        return std::vector<double>(x.data(), x.data() + x.size());
-      };
-      const Eigen::VectorXd s_points = xs.x.array() + s_origin;
-      Trajectory trajectory(PiecewiseBezier(knots, to_vector(s_points)),
-                            PiecewiseBezier(knots, to_vector(xd.x)), reference);
-      const VerificationReport report =
-          verify_trajectory(trajectory, corridor, scene.ego, s_limits, d_limits, scene, params);
+      ws.s_points.resize(static_cast<std::size_t>(xs.x.size()));
+      for (Eigen::Index k = 0; k < xs.x.size(); ++k) {
+        ws.s_points[static_cast<std::size_t>(k)] = xs.x(k) + s_origin;
+      }
+      ws.d_points.assign(xd.x.data(), xd.x.data() + xd.x.size());
+      Trajectory trajectory(PiecewiseBezier(knots, ws.s_points), PiecewiseBezier(knots, ws.d_points),
+                            reference);
+      const VerificationReport report = detail::verify_trajectory_fast(
+          trajectory, corridor, scene.ego, s_limits, d_limits, scene, params, ws.verification);
       timing.verification_us += micros_since(t_verify);
       if (report.ok) {
         cand.failure = CandidateFailure::kNone;
@@ -417,7 +447,7 @@ PlanResult Planner::plan(const PlanningInput& input) {
       any_sequence = true;
       cand.sequence = sequences[b];
       if (solve_candidate(cand, result.voxels, scene, reference, params, *workspace_->solver,
-                          result.timing)) {
+                          result.timing, workspace_->candidate)) {
         cand.selection_cost = cand.sequence_cost +
                               params.missing_layer_cost * (full_layers - cand.layers_used) +
                               (cand.behavior == Behavior::kKeep ? 0.0 : params.lane_change_penalty);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "asvp/geometry.hpp"
+#include "planner/fast_verification.hpp"
 
 namespace asvp {
 
@@ -181,5 +182,221 @@ VerificationReport verify_trajectory(const Trajectory& trajectory, const Corrido
   }
   return check.report;
 }
+
+// ---------------------------------------------------------------------------------------------
+// The planner's verification (fast_verification.hpp): the checks above, in the same order, on
+// cached derivative control points.
+
+namespace detail {
+
+namespace {
+
+/// ReferenceLine::to_cartesian treats |s_dot| below this as standing still (frenet.cpp).
+constexpr double kStandstill = 1e-6;
+/// Bounding circles farther apart than this cannot hide an overlap from the separating-axis
+/// test [m] (its rounding is many orders of magnitude smaller).
+constexpr double kCircleMargin = 1e-6;
+/// Relative size, against its terms, below which the closed-form curvature is not trusted to
+/// decide the check (its difference to the trigonometric form is ~1e-15 of them).
+constexpr double kCurvatureScreen = 1e-9;
+
+}  // namespace
+
+double first_collision_time_fast(const Trajectory& trajectory, const Scene& scene, double dt,
+                                 int* agent, VerificationWorkspace& ws) {
+  if (agent != nullptr) *agent = -1;
+  if (trajectory.empty() || !(dt > 0.0)) return -1.0;
+  const double end = trajectory.duration();
+  const auto hull = [](const PiecewiseBezier& curve) {
+    const auto& cp = curve.control_points();
+    const auto [lo, hi] = std::minmax_element(cp.begin(), cp.end());
+    return Interval{*lo, *hi};
+  };
+  const Interval ego_s = hull(trajectory.s());
+  const Interval ego_d = hull(trajectory.d());
+  const double ego_radius = 0.5 * std::hypot(scene.ego_length, scene.ego_width);
+  std::vector<int>& near = ws.near;
+  near.clear();
+  for (std::size_t a = 0; a < scene.agents.size(); ++a) {
+    const FrenetAgent& o = scene.agents[a];
+    const double r = ego_radius + 0.5 * std::hypot(o.length, o.width);
+    const Interval swept{std::min(o.s, o.s_at(end)) - r, std::max(o.s, o.s_at(end)) + r};
+    if (swept.intersect(ego_s).empty()) continue;
+    if (Interval{o.d - r, o.d + r}.intersect(ego_d).empty()) continue;
+    near.push_back(static_cast<int>(a));
+  }
+  if (near.empty()) return -1.0;
+  const int steps = static_cast<int>(std::ceil(end / dt - 1e-9));
+  for (int i = 0; i <= steps; ++i) {
+    const double t = std::min(end, i * dt);
+    const double fs = ws.s.evaluate(t, 0);
+    const double fd = ws.d.evaluate(t, 0);
+    bool have_box = false;
+    OrientedBox ego{};
+    for (int a : near) {
+      const FrenetAgent& o = scene.agents[a];
+      const double cs = o.s_at(t);
+      const double reach = ego_radius + 0.5 * std::hypot(o.length, o.width) + kCircleMargin;
+      if (std::abs(cs - fs) > reach || std::abs(o.d - fd) > reach) continue;
+      if (!have_box) {
+        const double s_dot = ws.s.evaluate(t, 1);
+        const double d_dot = ws.d.evaluate(t, 1);
+        const double heading =
+            (std::abs(s_dot) + std::abs(d_dot) > 1e-9) ? std::atan2(d_dot, s_dot) : 0.0;
+        ego = OrientedBox{fs, fd, heading, scene.ego_length, scene.ego_width};
+        have_box = true;
+      }
+      const OrientedBox box{cs, o.d, 0.0, o.length, o.width};
+      if (overlaps(ego, box)) {
+        if (agent != nullptr) *agent = a;
+        return t;
+      }
+    }
+  }
+  return -1.0;
+}
+
+VerificationReport verify_trajectory_fast(const Trajectory& trajectory, const Corridor& corridor,
+                                          const FrenetState& initial,
+                                          const std::vector<SegmentLimits>& s_limits,
+                                          const std::vector<SegmentLimits>& d_limits,
+                                          const Scene& scene, const PlannerParams& params,
+                                          VerificationWorkspace& ws) {
+  Checker check{params.verification_tolerance, {true, {}, 0.0}};
+  const int n = trajectory.s().segment_count();
+  if (n != static_cast<int>(corridor.segments.size()) || n != trajectory.d().segment_count() ||
+      static_cast<int>(s_limits.size()) != n || static_cast<int>(d_limits.size()) != n) {
+    check.fail("segment count mismatch", 0, -1, 0.0);
+    return check.report;
+  }
+  ws.s.assign(trajectory.s());
+  ws.d.assign(trajectory.d());
+  for (int i = 0; i < n; ++i) {
+    const CorridorSegment& seg = corridor.segments[i];
+    for (int axis = 0; axis < 2; ++axis) {
+      const CurveCache& curve = axis == 0 ? ws.s : ws.d;
+      const SegmentLimits& lim = axis == 0 ? s_limits[i] : d_limits[i];
+      const Interval& box = axis == 0 ? seg.s : seg.d;
+      const char* names[4] = {axis == 0 ? "s corridor" : "d corridor",
+                              axis == 0 ? "s velocity" : "d velocity",
+                              axis == 0 ? "s acceleration" : "d acceleration",
+                              axis == 0 ? "s jerk" : "d jerk"};
+      const Interval bounds[4] = {box, lim.velocity, lim.acceleration, lim.jerk};
+      for (int order = 0; order <= 3; ++order) {
+        const double* cp = curve.control_points(i, order);
+        for (int k = 0; k < kBezierControlPoints - order; ++k) {
+          if (!check.within(cp[k], bounds[order], names[order], i, k)) return check.report;
+        }
+      }
+      if (axis == 0 && params.front_agent == FrontAgentMode::kHardDistance &&
+          std::isfinite(seg.hard_front_limit)) {
+        const double* cp = curve.control_points(i, 0);
+        for (int k = 0; k < kBezierControlPoints; ++k) {
+          if (!check.within(cp[k], {-INFINITY, seg.hard_front_limit}, "front safe distance", i, k)) {
+            return check.report;
+          }
+        }
+      }
+    }
+  }
+  // C2 at every joint, relative to the magnitude of the values compared.
+  for (int i = 0; i + 1 < n; ++i) {
+    const double t = trajectory.s().knots()[i + 1];
+    for (const CurveCache* curve : {&ws.s, &ws.d}) {
+      for (int order = 0; order <= 2; ++order) {
+        const double a = curve->control_points(i, order)[kBezierControlPoints - order - 1];
+        const double b = curve->control_points(i + 1, order)[0];
+        const double scale = std::max(1.0, std::max(std::abs(a), std::abs(b)));
+        if (std::abs(a - b) > params.verification_tolerance * scale) {
+          check.fail("C2 continuity (order " + std::to_string(order) + ") at t = " +
+                         std::to_string(t),
+                     i, -1, std::abs(a - b));
+          return check.report;
+        }
+      }
+    }
+  }
+  // Initial state.
+  const double initial_values[6] = {initial.s, initial.s_dot, initial.s_ddot,
+                                    initial.d, initial.d_dot, initial.d_ddot};
+  const double start_values[6] = {ws.s.evaluate(0.0, 0), ws.s.evaluate(0.0, 1),
+                                  ws.s.evaluate(0.0, 2), ws.d.evaluate(0.0, 0),
+                                  ws.d.evaluate(0.0, 1), ws.d.evaluate(0.0, 2)};
+  const char* initial_names[6] = {"initial s", "initial s_dot", "initial s_ddot",
+                                  "initial d", "initial d_dot", "initial d_ddot"};
+  for (int k = 0; k < 6; ++k) {
+    const double scale = std::max(1.0, std::abs(initial_values[k]));
+    if (!(std::abs(start_values[k] - initial_values[k]) <= params.verification_tolerance * scale)) {
+      check.fail(initial_names[k], 0, -1, std::abs(start_values[k] - initial_values[k]));
+      return check.report;
+    }
+  }
+  // Curvature where the vehicle moves fast enough for it to mean something: the speed and
+  // validity exactly as ReferenceLine::to_cartesian computes them, the curvature in closed
+  // form unless it is too close to the limit to decide (then to_cartesian's value).
+  const ReferenceLine* reference = trajectory.reference().get();
+  const double limit = params.curvature_max + params.verification_tolerance;
+  const double end = trajectory.duration();
+  const int steps = static_cast<int>(std::ceil(end / params.verification_dt - 1e-9));
+  for (int i = 0; i <= steps; ++i) {
+    const double t = std::min(end, i * params.verification_dt);
+    double sv[3];
+    double dv[3];
+    ws.s.evaluate_orders(t, 0, 3, sv);
+    ws.d.evaluate_orders(t, 0, 3, dv);
+    FrenetState f;
+    f.s = sv[0];
+    f.s_dot = sv[1];
+    f.s_ddot = sv[2];
+    f.d = dv[0];
+    f.d_dot = dv[1];
+    f.d_ddot = dv[2];
+    if (reference == nullptr || reference->empty()) {
+      check.fail("Cartesian conversion at t = " + std::to_string(t), 0, -1, 0.0);
+      return check.report;
+    }
+    const ReferencePoint r = reference->at(f.s);
+    const double one_minus_kd = 1.0 - r.kappa * f.d;
+    if (!(one_minus_kd > 0.0)) {
+      check.fail("Cartesian conversion at t = " + std::to_string(t), 0, -1, 0.0);
+      return check.report;
+    }
+    const double speed_sq =
+        f.s_dot * f.s_dot * one_minus_kd * one_minus_kd + f.d_dot * f.d_dot;
+    double speed = std::sqrt(speed_sq);
+    const bool standing = std::abs(f.s_dot) < kStandstill;
+    if (!standing && f.s_dot < 0.0) speed = -speed;
+    if (!(speed >= params.curvature_check_min_speed)) continue;
+    double curvature = 0.0;
+    if (!standing) {
+      const double d_prime = f.d_dot / f.s_dot;
+      const double d_pprime = (f.d_ddot - d_prime * f.s_ddot) / (f.s_dot * f.s_dot);
+      const double kr_d_prime = r.dkappa * f.d + r.kappa * d_prime;
+      // cos(atan2(d', q)) = q / sqrt(q^2 + d'^2), tan = d' / q.
+      const double w = one_minus_kd * one_minus_kd + d_prime * d_prime;
+      const double lateral = (d_pprime + kr_d_prime * d_prime / one_minus_kd) * one_minus_kd / w;
+      const double closed_form = (lateral + r.kappa) / std::sqrt(w);
+      const double error = kCurvatureScreen * (1.0 + std::abs(lateral) + std::abs(r.kappa));
+      if (std::abs(closed_form) + error <= limit) continue;  // decided: within the limit
+      curvature = reference->to_cartesian(f)->curvature;
+    }
+    if (std::abs(curvature) > limit) {
+      check.fail("curvature " + std::to_string(curvature) + " at t = " + std::to_string(t),
+                 trajectory.s().segment_at(t), -1, std::abs(curvature) - params.curvature_max);
+      return check.report;
+    }
+  }
+  int agent = -1;
+  const double hit =
+      first_collision_time_fast(trajectory, scene, params.verification_dt, &agent, ws);
+  if (hit >= 0.0) {
+    check.fail("collision with agent id " + std::to_string(scene.agents[agent].id) +
+                   " at t = " + std::to_string(hit),
+               trajectory.s().segment_at(hit), -1, 0.0);
+  }
+  return check.report;
+}
+
+}  // namespace detail
 
 }  // namespace asvp

@@ -86,7 +86,20 @@ void ActiveSetSolver::load_constraints(const QpProblem& p) {
       fill += col_eq[i] != 0.0 ? 1U : 0U;
     }
     const double* col_in = p.in_matrix.data() + j * m_in_rows;
-    for (Index i = 0; i < m_in_rows; ++i) {
+    Index i = 0;
+    for (; i + 4 <= m_in_rows; i += 4) {
+      // Runs of zeros (most of a planner column) are skipped four at a time.
+      if (col_in[i] == 0.0 && col_in[i + 1] == 0.0 && col_in[i + 2] == 0.0 &&
+          col_in[i + 3] == 0.0) {
+        continue;
+      }
+      for (Index t = i; t < i + 4; ++t) {
+        out_row[fill] = static_cast<int>(m_eq_rows + t);
+        out_value[fill] = col_in[t];
+        fill += col_in[t] != 0.0 ? 1U : 0U;
+      }
+    }
+    for (; i < m_in_rows; ++i) {
       out_row[fill] = static_cast<int>(m_eq_rows + i);
       out_value[fill] = col_in[i];
       fill += col_in[i] != 0.0 ? 1U : 0U;
@@ -196,23 +209,40 @@ void ActiveSetSolver::compute_d(Index c) {
   const auto cs = static_cast<std::size_t>(c);
   const auto r = static_cast<std::size_t>(con_row_[cs]);
   const double sign = con_sign_[cs];
-  d_.setZero();
+  const auto begin = static_cast<std::size_t>(row_start_[r]);
   const auto end = static_cast<std::size_t>(row_start_[r + 1]);
-  for (auto k = static_cast<std::size_t>(row_start_[r]); k < end; ++k) {
-    d_.noalias() += (sign * row_value_[k]) * j_.row(row_index_[k]).transpose();
+  const Index n = n_;
+  if (begin == end) {
+    d_.setZero();
+    return;
+  }
+  // Column by column; a column whose non-zero rows miss the row's span contributes 0.
+  const Index span_lo = row_index_[begin];
+  const Index span_hi = row_index_[end - 1] + 1;
+  for (Index k = 0; k < n; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    if (col_hi_[ks] <= span_lo || col_lo_[ks] >= span_hi) {
+      d_(k) = 0.0;
+      continue;
+    }
+    const double* col = j_.col(k).data();
+    double sum = 0.0;
+    for (std::size_t t = begin; t < end; ++t) {
+      sum += row_value_[t] * col[row_index_[t]];
+    }
+    d_(k) = sign * sum;
   }
 }
 
 bool ActiveSetSolver::factorize(const Eigen::MatrixXd& hessian) {
   const Index n = n_;
-  hsym_ = hessian;
-  hsym_ += hessian.transpose();
-  hsym_ *= 0.5;
+  // The symmetric part 0.5 (H + H') is used throughout; its envelope: first_[i] = the first
+  // column j <= i with a non-zero (i, j) or (j, i) entry.
   first_.resize(static_cast<std::size_t>(n));
   for (Index i = 0; i < n; ++i) {
     Index f = i;
     for (Index j = 0; j < i; ++j) {
-      if (hsym_(j, i) != 0.0) {  // column i of the upper triangle = row i of the lower one
+      if (hessian(j, i) != 0.0 || hessian(i, j) != 0.0) {
         f = j;
         break;
       }
@@ -228,7 +258,7 @@ bool ActiveSetSolver::factorize(const Eigen::MatrixXd& hessian) {
     const Index fi = first_[static_cast<std::size_t>(i)];
     for (Index j = fi; j <= i; ++j) {
       const Index f = std::max(fi, first_[static_cast<std::size_t>(j)]);
-      double sum = hsym_(j, i);
+      double sum = 0.5 * (hessian(j, i) + hessian(i, j));
       if (j > f) {
         sum -= l_.row(i).segment(f, j - f).dot(l_.row(j).segment(f, j - f));
       }
@@ -252,16 +282,23 @@ bool ActiveSetSolver::factorize(const Eigen::MatrixXd& hessian) {
   // J = L^{-T}: column i of J is row i of L^{-1}:
   //   J(:, i) = (e_i - sum_{k=first_i}^{i-1} L(i,k) J(:, k)) / L(i,i),  J(:, k) zero below k.
   j_.setZero(n, n);
+  col_lo_.resize(static_cast<std::size_t>(n));
+  col_hi_.resize(static_cast<std::size_t>(n));
   for (Index i = 0; i < n; ++i) {
     auto col = j_.col(i);
+    Index lo = i;
     for (Index k = first_[static_cast<std::size_t>(i)]; k < i; ++k) {
       const double lik = l_(i, k);
       if (lik != 0.0) {
-        col.head(k + 1).noalias() -= lik * j_.col(k).head(k + 1);
+        const Index klo = col_lo_[static_cast<std::size_t>(k)];
+        col.segment(klo, k + 1 - klo).noalias() -= lik * j_.col(k).segment(klo, k + 1 - klo);
+        lo = std::min(lo, klo);
       }
     }
     col(i) = 1.0;
-    col.head(i + 1) /= l_(i, i);
+    col.segment(lo, i + 1 - lo) /= l_(i, i);
+    col_lo_[static_cast<std::size_t>(i)] = lo;
+    col_hi_[static_cast<std::size_t>(i)] = i + 1;
   }
   return true;
 }
@@ -279,16 +316,20 @@ void ActiveSetSolver::refine() {
   }
   r_.topLeftCorner(q, q).triangularView<Eigen::Upper>().transpose().solveInPlace(z_.head(q));
   x_.noalias() += j_.leftCols(q) * z_.head(q);
+  dirty_lo_ = 0;
+  dirty_hi_ = n_;
 }
 
-bool ActiveSetSolver::optimality_holds() {
+bool ActiveSetSolver::optimality_holds(const QpProblem& p) {
   const Index n = n_;
   const Index q = q_;
   // y = J'(Hx + g): its trailing part is the reduced gradient (zero at a stationary point),
   // R^{-1} times its leading part the multipliers (>= 0 on the inequalities).
-  work_.noalias() = hsym_ * x_;
+  work_.noalias() = p.hessian * x_;
+  work_.noalias() += p.hessian.transpose() * x_;
+  work_ *= 0.5;
   z_.noalias() = j_.transpose() * work_;  // J'Hx
-  d_.noalias() = j_.transpose() * gradient_copy_;
+  d_.noalias() = j_.transpose() * p.gradient;
   const double scale = std::max({z_.lpNorm<Eigen::Infinity>(), d_.lpNorm<Eigen::Infinity>(), 1e-300});
   d_ += z_;
   if (n > q && !(d_.tail(n - q).lpNorm<Eigen::Infinity>() <= kOptimalityRel * scale)) {
@@ -313,12 +354,22 @@ bool ActiveSetSolver::optimality_holds() {
 void ActiveSetSolver::primal_direction() {
   const Index n = n_;
   z_.setZero();
+  Index lo = n;
+  Index hi = 0;
   for (Index k = q_; k < n; ++k) {
     const double dk = d_(k);
     if (dk != 0.0) {
-      z_.noalias() += dk * j_.col(k);
+      const Index klo = col_lo_[static_cast<std::size_t>(k)];
+      const Index khi = col_hi_[static_cast<std::size_t>(k)];
+      if (khi > klo) {
+        z_.segment(klo, khi - klo).noalias() += dk * j_.col(k).segment(klo, khi - klo);
+        lo = std::min(lo, klo);
+        hi = std::max(hi, khi);
+      }
     }
   }
+  z_lo_ = lo;
+  z_hi_ = std::max(lo, hi);
 }
 
 void ActiveSetSolver::add_active(Index id, double multiplier) {
@@ -339,6 +390,8 @@ void ActiveSetSolver::add_active(Index id, double multiplier) {
     if (k_max != q) {
       j_.col(q).swap(j_.col(k_max));
       std::swap(d_(q), d_(k_max));
+      std::swap(col_lo_[static_cast<std::size_t>(q)], col_lo_[static_cast<std::size_t>(k_max)]);
+      std::swap(col_hi_[static_cast<std::size_t>(q)], col_hi_[static_cast<std::size_t>(k_max)]);
     }
     // Reflector P = I - tau v v', v = (1, d(q+1..n-1) / (d(q) - beta)), with P d(q..) =
     // (beta, 0, ..., 0); then J(:, q..) <- J(:, q..) P keeps J'N = [R; 0].
@@ -349,20 +402,37 @@ void ActiveSetSolver::add_active(Index id, double multiplier) {
       const double beta = alpha > 0.0 ? -norm : norm;
       const double tau = (beta - alpha) / beta;
       const double scale = 1.0 / (alpha - beta);
-      // w = J(:, q..) v
-      work_ = j_.col(q);
+      // Rows touched: the union of the non-zero row ranges of the columns involved.
+      Index lo = col_lo_[static_cast<std::size_t>(q)];
+      Index hi = col_hi_[static_cast<std::size_t>(q)];
       for (Index k = q + 1; k < n; ++k) {
-        const double vk = d_(k) * scale;
-        if (vk != 0.0) {
-          work_.noalias() += vk * j_.col(k);
+        if (d_(k) != 0.0) {
+          lo = std::min(lo, col_lo_[static_cast<std::size_t>(k)]);
+          hi = std::max(hi, col_hi_[static_cast<std::size_t>(k)]);
         }
       }
-      work_ *= tau;
-      j_.col(q) -= work_;
-      for (Index k = q + 1; k < n; ++k) {
-        const double vk = d_(k) * scale;
-        if (vk != 0.0) {
-          j_.col(k).noalias() -= vk * work_;
+      if (hi > lo) {
+        const Index len = hi - lo;
+        // w = J(:, q..) v
+        auto w = work_.segment(lo, len);
+        w = j_.col(q).segment(lo, len);
+        for (Index k = q + 1; k < n; ++k) {
+          const double vk = d_(k) * scale;
+          if (vk != 0.0) {
+            w.noalias() += vk * j_.col(k).segment(lo, len);
+          }
+        }
+        w *= tau;
+        j_.col(q).segment(lo, len) -= w;
+        col_lo_[static_cast<std::size_t>(q)] = lo;
+        col_hi_[static_cast<std::size_t>(q)] = hi;
+        for (Index k = q + 1; k < n; ++k) {
+          const double vk = d_(k) * scale;
+          if (vk != 0.0) {
+            j_.col(k).segment(lo, len).noalias() -= vk * w;
+            col_lo_[static_cast<std::size_t>(k)] = lo;
+            col_hi_[static_cast<std::size_t>(k)] = hi;
+          }
         }
       }
       d_(q) = beta;
@@ -399,7 +469,15 @@ void ActiveSetSolver::drop_active(Index k) {
       auto rows = r_.block(j, j + 1, 2, rest);
       rows.applyOnTheLeft(0, 1, rot.adjoint());
     }
-    j_.applyOnTheRight(j, j + 1, rot);
+    const auto a = static_cast<std::size_t>(j);
+    const Index lo = std::min(col_lo_[a], col_lo_[a + 1]);
+    const Index hi = std::max(col_hi_[a], col_hi_[a + 1]);
+    if (hi > lo) {
+      auto rows_of_j = j_.middleRows(lo, hi - lo);
+      rows_of_j.applyOnTheRight(j, j + 1, rot);
+      col_lo_[a] = col_lo_[a + 1] = lo;
+      col_hi_[a] = col_hi_[a + 1] = hi;
+    }
   }
   q_ = q - 1;
 }
@@ -419,7 +497,6 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, QpSolution& out) {
   x_.noalias() = j_.triangularView<Eigen::Upper>() * z_;
   x_ = -x_;
 
-  gradient_copy_ = p.gradient;
   load_constraints(p);
   const Index m_e = m_e_;
   const Index m_i = m_i_;
@@ -472,12 +549,15 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, QpSolution& out) {
     }
     primal_direction();
     const double t = -s / d2sq;
-    x_.noalias() += t * z_;
+    x_.segment(z_lo_, z_hi_ - z_lo_).noalias() += t * z_.segment(z_lo_, z_hi_ - z_lo_);
     add_active(e, t);
     ++q_eq_;
   }
 
   // ---- inequalities: the dual method.
+  row_ax_.setZero(static_cast<Index>(row_start_.size()) - 1);
+  dirty_lo_ = 0;
+  dirty_hi_ = n;
   for (;;) {
     const double xinf = x_.lpNorm<Eigen::Infinity>();
     Index p_id = -1;
@@ -500,7 +580,14 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, QpSolution& out) {
       return true;
     };
     for (const auto& [row, c_lo, c_up] : scan_) {
-      const double ax = dot_row(row, x_);
+      // a'x changes only for rows touching a variable that moved since the last scan.
+      const auto rs = static_cast<std::size_t>(row);
+      const auto begin = static_cast<std::size_t>(row_start_[rs]);
+      const auto end = static_cast<std::size_t>(row_start_[rs + 1]);
+      if (begin < end && row_index_[end - 1] >= dirty_lo_ && row_index_[begin] < dirty_hi_) {
+        row_ax_(row) = dot_row(row, x_);
+      }
+      const double ax = row_ax_(row);
       const double s_lo = c_lo >= 0 ? ax - con_rhs_(c_lo) : 0.0;
       const double s_up = c_up >= 0 ? -ax - con_rhs_(c_up) : 0.0;
       if (!consider(c_lo, s_lo) || !consider(c_up, s_up)) {
@@ -508,6 +595,8 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, QpSolution& out) {
         return QpStatus::kInfeasible;
       }
     }
+    dirty_lo_ = n;
+    dirty_hi_ = 0;
     if (p_id < 0) {
       break;  // primal feasible (and dual feasible throughout): optimal
     }
@@ -595,7 +684,9 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, QpSolution& out) {
       primal_direction();
       const bool full = t2 <= t1;
       const double t = full ? t2 : t1;
-      x_.noalias() += t * z_;
+      x_.segment(z_lo_, z_hi_ - z_lo_).noalias() += t * z_.segment(z_lo_, z_hi_ - z_lo_);
+      dirty_lo_ = std::min(dirty_lo_, z_lo_);
+      dirty_hi_ = std::max(dirty_hi_, z_hi_);
       if (q_in > 0) {
         u_.segment(q_eq_, q_in).noalias() -= t * step_r_.head(q_in);
       }
@@ -628,7 +719,7 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, QpSolution& out) {
   if (!(violation <= feasibility_tolerance)) {
     return QpStatus::kNumericalError;
   }
-  if (!optimality_holds()) {
+  if (!optimality_holds(p)) {
     return QpStatus::kNumericalError;
   }
   out.x = x_;

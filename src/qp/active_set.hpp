@@ -41,7 +41,7 @@ private:
   /// Moves x back onto the active constraints (removes accumulated drift).
   void refine();
   /// KKT check of the final point: zero reduced gradient, non-negative multipliers.
-  [[nodiscard]] bool optimality_holds();
+  [[nodiscard]] bool optimality_holds(const QpProblem& problem);
   /// Removes the active constraint at position k.
   void drop_active(Eigen::Index k);
 
@@ -52,12 +52,12 @@ private:
   /// d_ = J' a_c.
   void compute_d(Eigen::Index c);
 
-  /// H = L L' by rows within the envelope of H (first_[i] = first non-zero column of row i):
-  /// the planner's block-diagonal Hessians cost O(n) instead of O(n^3). Also sets J = L^{-T}.
+  /// 0.5 (H + H') = L L' by rows within the envelope (first_[i] = first non-zero column of
+  /// row i): the planner's block-diagonal Hessians cost O(n) instead of O(n^3). Also sets
+  /// J = L^{-T} and its column ranges.
   bool factorize(const Eigen::MatrixXd& hessian);
 
   using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  Eigen::MatrixXd hsym_;   ///< Symmetric part of H.
   RowMajorMatrix l_;       ///< Cholesky factor L (lower triangle within the envelope).
   std::vector<Eigen::Index> first_;
   // The rows of A_eq and A_in, stored sparse (the planner's rows touch one segment).
@@ -82,9 +82,17 @@ private:
 
   // Factorisation and iterates.
   Eigen::MatrixXd j_;  ///< J, n x n
+  /// Rows col_lo_[k] <= i < col_hi_[k] hold the non-zeros of column k of J (all others are
+  /// exactly 0): the planner's block structure keeps the columns short.
+  std::vector<Eigen::Index> col_lo_;
+  std::vector<Eigen::Index> col_hi_;
+  Eigen::Index z_lo_ = 0;  ///< non-zero range of z_ after primal_direction()
+  Eigen::Index z_hi_ = 0;
+  Eigen::VectorXd row_ax_;     ///< a_r'x of every stored row at the last scan
+  Eigen::Index dirty_lo_ = 0;  ///< variables changed since the last scan: [lo, hi)
+  Eigen::Index dirty_hi_ = 0;
   Eigen::MatrixXd r_;  ///< R, upper triangle of the leading q x q block used
   Eigen::VectorXd x_;
-  Eigen::VectorXd gradient_copy_;
   Eigen::VectorXd d_;  ///< J' a
   Eigen::VectorXd z_;  ///< primal step direction
   Eigen::VectorXd step_r_; ///< dual step direction R^{-1} d1 (inequality part)

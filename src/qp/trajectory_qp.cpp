@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "asvp/bezier.hpp"
+#include "qp/axis_qp_builder.hpp"
 
 namespace asvp {
 namespace {
@@ -131,12 +132,20 @@ std::vector<double> corridor_knots(const Corridor& corridor) {
 
 std::vector<SegmentLimits> axis_limits(Axis axis, const std::vector<double>& knots, double v0,
                                        double a0, const PlannerParams& params) {
+  std::vector<SegmentLimits> limits;
+  detail::axis_limits_into(axis, knots, v0, a0, params, limits);
+  return limits;
+}
+
+void detail::axis_limits_into(Axis axis, const std::vector<double>& knots, double v0, double a0,
+                              const PlannerParams& params, std::vector<SegmentLimits>& limits) {
+  limits.clear();
   if (knots.size() < 2) {
-    return {};
+    return;
   }
   const std::size_t n = knots.size() - 1;
   const SegmentLimits normal = normal_limits(axis, params);
-  std::vector<SegmentLimits> limits(n, normal);
+  limits.assign(n, normal);
   const double a_max = normal.acceleration.hi;
   const double j_max = normal.jerk.hi;
   bool usable = std::isfinite(v0) && std::isfinite(a0) && std::isfinite(a_max) &&
@@ -145,7 +154,7 @@ std::vector<SegmentLimits> axis_limits(Axis axis, const std::vector<double>& kno
     usable = std::isfinite(knots[i]) && std::isfinite(knots[i + 1]) && knots[i + 1] > knots[i];
   }
   if (!usable) {
-    return limits;
+    return;
   }
 
   // Acceleration: the envelope a0 -/+ j_max (t - t0) of the fastest return, at each segment
@@ -169,7 +178,6 @@ std::vector<SegmentLimits> axis_limits(Axis axis, const std::vector<double>& kno
   // Velocity: both sides along their knot-aligned fastest-return references.
   widen_velocity_side(true, knots, v0, a0, a_max, j_max, limits);
   widen_velocity_side(false, knots, v0, a0, a_max, j_max, limits);
-  return limits;
 }
 
 QpProblem build_axis_qp(Axis axis, const Corridor& corridor, const AxisState& initial,
@@ -301,5 +309,108 @@ QpProblem build_axis_qp(Axis axis, const Corridor& corridor, const AxisState& in
   problem.hessian = symmetric;
   return problem;
 }
+
+// ---------------------------------------------------------------------------------------------
+
+namespace detail {
+
+const QpProblem& AxisQpBuilder::build(Axis axis, const Corridor& corridor, const AxisState& initial,
+                                      const std::vector<SegmentLimits>& limits,
+                                      const PlannerParams& params) {
+  // build_axis_qp()'s preconditions; outside them, its own (invalid) problem.
+  const std::size_t n = corridor.segments.size();
+  bool valid = n > 0 && limits.size() == n && std::isfinite(initial.position) &&
+               std::isfinite(initial.velocity) && std::isfinite(initial.accel);
+  for (std::size_t i = 0; valid && i < n; ++i) {
+    const double h = corridor.segments[i].ut - corridor.segments[i].lt;
+    valid = std::isfinite(h) && h > 0.0;
+  }
+  if (!valid) {
+    fallback_ = build_axis_qp(axis, corridor, initial, limits, params);
+    return fallback_;
+  }
+  auto& by_length = entries_[static_cast<std::size_t>(axis)];
+  if (by_length.size() <= n) {
+    by_length.resize(n + 1);
+  }
+  Entry& entry = by_length[n];
+  const std::array<double, 6> weights{params.w_jerk,    params.w_end_pos,
+                                      params.w_end_vel, params.w_lat_vel,
+                                      params.w_lon_acc, params.hessian_regularizer};
+  const int mode = static_cast<int>(params.objective);
+  bool same = entry.filled && entry.weights == weights && entry.mode == mode &&
+              entry.durations.size() == n;
+  for (std::size_t i = 0; same && i < n; ++i) {
+    same = entry.durations[i] == corridor.segments[i].ut - corridor.segments[i].lt;
+  }
+  if (!same) {
+    // The matrices are build_axis_qp()'s own; remember what they were built for.
+    entry.problem = build_axis_qp(axis, corridor, initial, limits, params);
+    entry.durations.resize(n);
+    entry.end_velocity.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double h = corridor.segments[i].ut - corridor.segments[i].lt;
+      entry.durations[i] = h;
+      const Eigen::MatrixXd d1 = derivative_map(1, h);
+      entry.end_velocity[i] = d1.row(d1.rows() - 1).transpose();
+    }
+    const std::vector<double> effective = params.effective_weights();
+    entry.w_end_pos = effective.size() > 1 ? effective[1] : 0.0;
+    entry.w_end_vel = effective.size() > 2 ? effective[2] : 0.0;
+    entry.weights = weights;
+    entry.mode = mode;
+    entry.filled = true;
+    return entry.problem;
+  }
+
+  // Only the vectors change, computed with build_axis_qp()'s arithmetic.
+  QpProblem& problem = entry.problem;
+  const int segments = static_cast<int>(n);
+  const bool hard_front = axis == Axis::kS && params.front_agent == FrontAgentMode::kHardDistance;
+
+  problem.eq_rhs.setZero();
+  problem.eq_rhs(0) = initial.position;
+  problem.eq_rhs(1) = initial.velocity;
+  problem.eq_rhs(2) = initial.accel;
+
+  int in = 0;
+  for (int i = 0; i < segments; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    const CorridorSegment& segment = corridor.segments[si];
+    const SegmentLimits& limit = limits[si];
+    Interval position = axis == Axis::kS ? segment.s : segment.d;
+    if (hard_front && std::isfinite(segment.hard_front_limit)) {
+      position.hi = std::min(position.hi, segment.hard_front_limit);
+    }
+    const std::array<Interval, 4> bounds{position, limit.velocity, limit.acceleration,
+                                         limit.jerk};
+    for (std::size_t r = 0; r < 4; ++r) {
+      for (int k = 0; k < kCp - static_cast<int>(r); ++k) {
+        problem.in_lower(in) = bounds[r].lo;
+        problem.in_upper(in) = bounds[r].hi;
+        ++in;
+      }
+    }
+  }
+
+  problem.gradient.setZero();
+  for (int i = 0; i < segments; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    const CorridorSegment& segment = corridor.segments[si];
+    Eigen::Matrix<double, kCp, 1> lin = Eigen::Matrix<double, kCp, 1>::Zero();
+    if (entry.w_end_pos != 0.0) {
+      const double alpha = axis == Axis::kS ? segment.alpha_s : segment.alpha_d;
+      lin(kCp - 1) += -2.0 * entry.w_end_pos * alpha;
+    }
+    if (entry.w_end_vel != 0.0) {
+      const double beta = axis == Axis::kS ? segment.beta_s : segment.beta_d;
+      lin += -2.0 * entry.w_end_vel * beta * entry.end_velocity[si];
+    }
+    problem.gradient.segment(kCp * i, kCp) += lin;
+  }
+  return problem;
+}
+
+}  // namespace detail
 
 }  // namespace asvp

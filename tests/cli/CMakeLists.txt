@@ -10,6 +10,9 @@ file(GLOB ASVP_EXAMPLES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.json)
 
 add_test(NAME cli.help COMMAND ${ASVP_CLI} --help)
 add_test(NAME cli.demo COMMAND ${ASVP_CLI} demo)
+# --param is repeatable and takes one value, so the file may come after it.
+add_test(NAME cli.plan.params_before_file
+  COMMAND ${ASVP_CLI} plan --param v_max=18 --param objective=jerk_end ${PROJECT_SOURCE_DIR}/examples/01_free_road.json)
 
 foreach(example ${ASVP_EXAMPLES})
   get_filename_component(name ${example} NAME_WE)

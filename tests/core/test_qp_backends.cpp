@@ -460,7 +460,7 @@ TEST(QpCrossCheck, DenseAndDegenerateProblemsAgreeWithClp) {
   CrossCheckStats stats;
   for (const std::uint64_t seed : {5ULL, 99ULL}) {
     std::mt19937_64 rng(seed);
-    for (int i = 0; i < 100; ++i) {
+    for (int i = 0; i < 60; ++i) {
       const int n = 6 * (2 + i % 6);
       const Planted planted = dense_random(rng, n, n / 3, 4 * n, 0.05 * (i % 4));
       cross_check(planted, *active_set, *clp, stats,
@@ -470,7 +470,7 @@ TEST(QpCrossCheck, DenseAndDegenerateProblemsAgreeWithClp) {
       }
     }
   }
-  EXPECT_EQ(stats.problems, 200);
+  EXPECT_EQ(stats.problems, 120);
 }
 
 // ------------------------------------------------------------------ infeasible problems

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <string>
 
@@ -372,6 +373,28 @@ TEST(SnapshotErrors, MalformedJsonNamesLineAndColumn) {
   EXPECT_TRUE(contains(e, "malformed JSON")) << e;
   EXPECT_TRUE(contains(e, "line 2")) << e;
   EXPECT_TRUE(contains(error_of(""), "malformed JSON"));
+}
+
+TEST(SnapshotErrors, TruncatedAndMutatedDocumentsNeverCrash) {
+  const std::string text = kContract;
+  for (std::size_t n = 0; n < text.size(); ++n) {
+    auto r = parse_snapshot(std::string_view(text).substr(0, n));
+    EXPECT_FALSE(r) << n;  // every proper prefix is malformed
+    if (!r) { EXPECT_FALSE(r.error().message.empty()); }
+  }
+  // Replace every number by a string, null, an array and an object in turn: always an error.
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (!std::isdigit(static_cast<unsigned char>(text[i])) || (i > 0 && std::isdigit(static_cast<unsigned char>(text[i - 1]))))
+      continue;
+    std::size_t j = i;
+    while (j < text.size() && (std::isdigit(static_cast<unsigned char>(text[j])) || text[j] == '.')) ++j;
+    for (const char* repl : {"\"x\"", "null", "[]", "{}", "true"}) {
+      const std::string mutated = text.substr(0, i) + repl + text.substr(j);
+      if (mutated.find("\"desired_lane\": null") != std::string::npos) continue;  // documented: no preference
+      auto r = parse_snapshot(mutated);
+      EXPECT_FALSE(r) << mutated;
+    }
+  }
 }
 
 TEST(SnapshotErrors, LoadNamesTheFile) {

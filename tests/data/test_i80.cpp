@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <string>
 
 #include "asvp/data/i80_pairs.hpp"
@@ -80,16 +81,32 @@ TEST(I80Pairs, ReadsGzipThroughZlib) {
   EXPECT_EQ(r->size(), 2u);
 }
 
+TEST(I80Pairs, FrameGapStartsASegment) {
+  const auto r = asvp::data::parse_i80_pairs(kHeader + "55-44,0,1,55,513,5,1,4,1,2,6,0,2,44,8,1,143,4,1,2,8,0\n"
+                                                       "55-44,0.1,1,55,514,5,2,4,1,2,6,0,2,44,8,1,144,4,1,2,8,0\n"
+                                                       "55-44,0.2,1,55,600,5,9,4,1,2,6,0,2,44,8,1,150,4,1,2,8,0\n",
+                                             "p.csv");
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->size(), 2u);
+  EXPECT_EQ((*r)[0].pair_id, "55-44");
+  EXPECT_EQ((*r)[0].samples.size(), 2u);
+  EXPECT_EQ((*r)[1].pair_id, "55-44#2");
+  EXPECT_EQ((*r)[1].base_id, "55-44");
+  EXPECT_EQ((*r)[1].segment, 2);
+  ASSERT_EQ((*r)[1].samples.size(), 1u);
+  EXPECT_EQ((*r)[1].samples[0].frame, 600);
+}
+
 TEST(I80Pairs, ErrorsNameLineAndColumn) {
   auto r = asvp::data::parse_i80_pairs(kHeader + "55-44,0,1,55,513,5,1x,4,1,2,6,0,2,44,8,1,143,4,1,2,8,0\n", "p.csv");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("p.csv:2"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("local_y"), std::string::npos) << r.error().message;
-  r = asvp::data::parse_i80_pairs(kHeader + "55-44,0,1,55,513,5,1,4,1,2,6,0,2,44,8,1,143,4,1,2,8,0\n"
-                                            "55-44,0,1,55,515,5,1,4,1,2,6,0,2,44,8,1,143,4,1,2,8,0\n",
+  r = asvp::data::parse_i80_pairs(kHeader + "55-44,0,1,55,515,5,1,4,1,2,6,0,2,44,8,1,143,4,1,2,8,0\n"
+                                            "55-44,0,1,55,514,5,1,4,1,2,6,0,2,44,8,1,143,4,1,2,8,0\n",
                                   "p.csv");
   ASSERT_FALSE(r);
-  EXPECT_NE(r.error().message.find("frame_id"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("p.csv:3: column frame_id"), std::string::npos) << r.error().message;
   r = asvp::data::parse_i80_pairs("pair_id,time\n1,2\n", "p.csv");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("missing column duration"), std::string::npos) << r.error().message;
@@ -101,10 +118,16 @@ TEST(I80Pairs, ShippedFile) {
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data not found: " << path;
   const auto r = asvp::data::load_i80_pairs(path);
   ASSERT_TRUE(r) << r.error().message;
-  EXPECT_EQ(r->size(), 106u);  // the data README: 106 pairs
+  std::set<std::string> pairs;
+  std::size_t rows = 0;
   for (const auto& p : *r) {
-    EXPECT_GE(p.samples.size(), 300u) << p.pair_id;  // followed for 30-74 s at 10 Hz
+    pairs.insert(p.base_id);
+    rows += p.samples.size();
+    EXPECT_GE(p.follower_length, 1.0) << p.pair_id;
   }
+  // 107 distinct pair_id values (counted with awk over the file; the data README says 106).
+  EXPECT_EQ(pairs.size(), 107u);
+  EXPECT_EQ(rows, 51512u);        // every data line of the file (51513 lines with the header)
 }
 
 }  // namespace

@@ -167,7 +167,9 @@ TEST(OpenLoopCases, SelectionIsSeededAndPerManeuver) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].id, b[i].id);
     lc += a[i].maneuver == Maneuver::kLaneChange ? 1 : 0;
-    if (i > 0) EXPECT_LT(a[i - 1].vehicle, a[i].vehicle);  // input order kept
+    if (i > 0) {  // input order kept
+      EXPECT_LT(a[i - 1].vehicle, a[i].vehicle);
+    }
   }
   EXPECT_EQ(lc, 5);
   bool differs = false;
@@ -313,7 +315,9 @@ TEST(OpenLoopSmoke, TwoShippedScenes) {
     EXPECT_GT(r.cycles, 0) << r.replay.id;
     // Both scenes are shorter than 10 s (6.0 and 4.8 s): the window is the scene's length.
     EXPECT_FALSE(r.replay.full_window) << r.replay.id;
-    if (!r.collided) EXPECT_EQ(r.cycles, static_cast<int>(std::lround(r.replay.window / 0.2))) << r.replay.id;
+    if (!r.collided) {
+      EXPECT_EQ(r.cycles, static_cast<int>(std::lround(r.replay.window / 0.2))) << r.replay.id;
+    }
   }
 }
 

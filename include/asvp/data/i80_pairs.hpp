@@ -31,7 +31,9 @@ struct CarFollowingSample {
 
 /// One leader-follower pair.
 struct CarFollowingPair {
-  std::string pair_id;      ///< e.g. "55-44".
+  std::string pair_id;      ///< e.g. "55-44"; "55-44#2" for the segment after a frame gap.
+  std::string base_id;      ///< The file's pair_id.
+  int segment = 1;          ///< 1, or k for the k-th segment of a pair with frame gaps.
   int follower_id = 0;      ///< vehicle_id.
   int leader_id = 0;        ///< preceding.
   double duration = 0.0;    ///< As given in the file [s].
@@ -42,8 +44,9 @@ struct CarFollowingPair {
 };
 
 /// Parses the CSV text (header line required; columns found by name, any order, extra
-/// columns ignored). Rows of one pair must be contiguous, frames increasing by 1, the
-/// preceding vehicle constant. Errors name the line and column.
+/// columns ignored). Rows of one pair must be contiguous, frames increasing, the follower and
+/// the preceding vehicle constant. A jump of the frames inside a pair starts a new segment
+/// (pair_id "<id>#2", "#3", ...). Errors name the line and column.
 [[nodiscard]] Expected<std::vector<CarFollowingPair>> parse_i80_pairs(std::string_view csv,
                                                                       const std::string& origin = "csv");
 

@@ -1,0 +1,363 @@
+// asvp bench: times the planning cycle over the seeded benchmark corpus (bench/corpus.hpp) for
+// every method and QP backend in one run, and optionally sweeps the number of agents and of
+// time layers.
+//
+//   asvp bench [--methods asvp,stv] [--backends active-set,clp] [--cycles N] [--json]
+//              [--output FILE] [--sweep] [--no-us101]
+
+#include <time.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../../bench/corpus.hpp"
+#include "asvp/data/methods.hpp"
+#include "commands.hpp"
+
+namespace asvp::cli {
+
+namespace {
+
+struct BenchOptions {
+  std::string methods = "asvp,stv,fixed-count,fixed-dt,jerk-only,jerk-end";
+  std::string backends = "active-set,clp";
+  int cycles = 0;       // 0 = one pass over the corpus
+  bool json = false;
+  std::string output;
+  bool sweep = false;
+  bool no_us101 = false;
+  std::string us101_dir = bench::us101_directory();
+  double minutes = 1.0;
+};
+
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
+/// One (method, backend, group) measurement.
+struct Row {
+  std::string method, backend, group;
+  int cycles = 0;
+  bench::Stats wall, cpu, qp;  // qp: per-QP solve time of the cycles with a QP [us]
+  double qps_per_cycle = 0.0;
+  double success_share = 0.0;
+  double ratio_to_clp = 0.0;   // cycle median / the same method's CLP cycle median (0: none)
+};
+
+struct Samples {
+  std::vector<double> wall, cpu, qp;
+  double qps = 0.0;
+  int success = 0;
+  int cycles = 0;
+};
+
+Row make_row(const std::string& method, const std::string& backend, const std::string& group,
+             const Samples& s) {
+  Row r;
+  r.method = method;
+  r.backend = backend;
+  r.group = group;
+  r.cycles = s.cycles;
+  r.wall = bench::stats_of(s.wall);
+  r.cpu = bench::stats_of(s.cpu);
+  r.qp = bench::stats_of(s.qp);
+  r.qps_per_cycle = s.cycles > 0 ? s.qps / s.cycles : 0.0;
+  r.success_share = s.cycles > 0 ? static_cast<double>(s.success) / s.cycles : 0.0;
+  return r;
+}
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+std::string json_number(double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3f", v);
+  return text;
+}
+
+struct SweepPoint {
+  int x = 0;
+  bench::Stats wall, cpu;
+  double voxels = 0.0;
+};
+
+/// Plans every input `reps` times with `planner`; per-cycle wall and CPU times.
+SweepPoint sweep_point(Planner& planner, const std::vector<const PlanningInput*>& inputs, int x,
+                       int reps) {
+  std::vector<double> wall, cpu;
+  double voxels = 0.0;
+  for (const PlanningInput* in : inputs) (void)planner.plan(*in);  // warm-up
+  for (int r = 0; r < reps; ++r) {
+    for (const PlanningInput* in : inputs) {
+      const double c0 = thread_cpu_us();
+      const PlanResult result = planner.plan(*in);
+      cpu.push_back(thread_cpu_us() - c0);
+      wall.push_back(result.timing.total_us);
+      if (r == 0) {
+        for (const auto& layer : result.voxels.layers) voxels += static_cast<double>(layer.voxels.size());
+      }
+    }
+  }
+  SweepPoint p;
+  p.x = x;
+  p.wall = bench::stats_of(wall);
+  p.cpu = bench::stats_of(cpu);
+  p.voxels = inputs.empty() ? 0.0 : voxels / static_cast<double>(inputs.size());
+  return p;
+}
+
+/// Growth of the cost above the smallest point: slope of log(t(x) - t(x0)) over log(x - x0).
+double growth(const std::vector<SweepPoint>& points, bool cpu) {
+  if (points.size() < 3) return 0.0;
+  std::vector<double> x, y;
+  const double base = cpu ? points.front().cpu.median : points.front().wall.median;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    x.push_back(points[i].x - points.front().x);
+    y.push_back((cpu ? points[i].cpu.median : points[i].wall.median) - base);
+  }
+  return bench::growth_exponent(x, y);
+}
+
+int run_bench(const BenchOptions& o) {
+  const auto methods = data::find_methods(o.methods);
+  if (!methods) {
+    std::fprintf(stderr, "asvp bench: %s\n", methods.error().message.c_str());
+    return kExitBadInput;
+  }
+  std::vector<std::pair<std::string, QpBackend>> backends;
+  for (const std::string& b : split(o.backends)) {
+    if (b == "active-set") {
+      backends.emplace_back(b, QpBackend::kActiveSet);
+    } else if (b == "clp") {
+      backends.emplace_back(b, QpBackend::kClp);
+    } else {
+      std::fprintf(stderr, "asvp bench: unknown backend \"%s\" (active-set, clp)\n", b.c_str());
+      return kExitBadInput;
+    }
+  }
+  if (backends.empty() || o.cycles < 0 || !(o.minutes > 0.0)) {
+    std::fprintf(stderr, "asvp bench: need a backend, --cycles >= 0 and --minutes > 0\n");
+    return kExitBadInput;
+  }
+
+  bench::CorpusOptions corpus_options;
+  corpus_options.minutes = o.minutes;
+  corpus_options.us101 = false;  // added below from --us101-dir
+  std::vector<bench::CorpusItem> corpus = bench::make_corpus(corpus_options);
+  if (!o.no_us101) {
+    auto us101 = bench::us101_items(o.us101_dir, corpus_options.us101_vehicles);
+    if (us101.empty()) {
+      std::fprintf(stderr, "asvp bench: no US-101 scenes in %s (--us101-dir, $ASVP_US101_DIR); "
+                           "timing the closed-loop groups only\n", o.us101_dir.c_str());
+    }
+    corpus.insert(corpus.end(), us101.begin(), us101.end());
+  }
+  if (corpus.empty()) {
+    std::fprintf(stderr, "asvp bench: empty corpus\n");
+    return kExitFailed;
+  }
+  const auto groups = bench::group_names(corpus);
+  const int cycles = o.cycles > 0 ? o.cycles : static_cast<int>(corpus.size());
+
+  std::vector<Row> rows;
+  for (const data::Method& method : *methods) {
+    std::map<std::string, double> clp_median;  // by group
+    std::vector<Row> method_rows;
+    for (const auto& [backend_name, backend] : backends) {
+      PlannerParams params = method.params;
+      params.qp_backend = backend;
+      Planner planner(params);
+      for (const auto& item : corpus) (void)planner.plan(item.input);  // warm-up pass
+      std::map<std::string, Samples> by_group;
+      Samples all;
+      for (int c = 0; c < cycles; ++c) {
+        const bench::CorpusItem& item = corpus[static_cast<std::size_t>(c) % corpus.size()];
+        const double c0 = thread_cpu_us();
+        const PlanResult r = planner.plan(item.input);
+        const double cpu = thread_cpu_us() - c0;
+        for (Samples* s : {&all, &by_group[item.group]}) {
+          s->wall.push_back(r.timing.total_us);
+          s->cpu.push_back(cpu);
+          if (r.qps_solved > 0) s->qp.push_back(r.timing.qp_solve_us / r.qps_solved);
+          s->qps += r.qps_solved;
+          s->success += r.ok() ? 1 : 0;
+          ++s->cycles;
+        }
+      }
+      method_rows.push_back(make_row(method.name, backend_name, "all", all));
+      for (const std::string& g : groups) {
+        if (by_group.count(g) != 0) method_rows.push_back(make_row(method.name, backend_name, g, by_group[g]));
+      }
+    }
+    for (const Row& r : method_rows) {
+      if (r.backend == "clp") clp_median[r.group] = r.wall.median;
+    }
+    for (Row& r : method_rows) {
+      const auto it = clp_median.find(r.group);
+      r.ratio_to_clp = it != clp_median.end() && it->second > 0.0 ? r.wall.median / it->second : 0.0;
+      rows.push_back(r);
+    }
+  }
+
+  std::vector<SweepPoint> agents_sweep, layers_sweep;
+  if (o.sweep) {
+    PlannerParams params = methods->front().params;
+    params.qp_backend = backends.front().second;
+    {
+      Planner planner(params);
+      for (int n = 0; n <= 200; n += 25) {
+        std::vector<PlanningInput> inputs;
+        for (std::uint64_t seed = 0; seed < 16; ++seed) inputs.push_back(bench::sweep_input(n, seed));
+        std::vector<const PlanningInput*> ptrs;
+        for (const auto& in : inputs) ptrs.push_back(&in);
+        agents_sweep.push_back(sweep_point(planner, ptrs, n, 4));
+      }
+    }
+    std::vector<const PlanningInput*> dense;
+    for (const auto& item : corpus) {
+      if (item.group == "closed-loop d=1.0") dense.push_back(&item.input);
+    }
+    for (int layers = 4; layers <= 16; layers += 2) {
+      PlannerParams p = params;
+      p.time_knots = bench::layer_knots(layers);
+      p.uniform_layers = false;
+      Planner planner(p);
+      layers_sweep.push_back(sweep_point(planner, dense, layers, 1));
+    }
+  }
+
+  // ---- output
+  std::ostringstream text;
+  if (o.json) {
+    text << "{\n  \"corpus\": {\"inputs\": " << corpus.size() << ", \"groups\": [";
+    for (std::size_t g = 0; g < groups.size(); ++g) text << (g ? ", " : "") << "\"" << groups[g] << "\"";
+    text << "]},\n  \"cycles\": " << cycles << ",\n  \"results\": [\n";
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const Row& r = rows[i];
+      text << "    {\"method\": \"" << r.method << "\", \"backend\": \"" << r.backend
+           << "\", \"group\": \"" << r.group << "\", \"cycles\": " << r.cycles
+           << ", \"cycle_mean_us\": " << json_number(r.wall.mean)
+           << ", \"cycle_median_us\": " << json_number(r.wall.median)
+           << ", \"cycle_p99_us\": " << json_number(r.wall.p99)
+           << ", \"cycle_max_us\": " << json_number(r.wall.max)
+           << ", \"cycle_cpu_median_us\": " << json_number(r.cpu.median)
+           << ", \"cycle_cpu_p99_us\": " << json_number(r.cpu.p99)
+           << ", \"qp_median_us\": " << json_number(r.qp.median)
+           << ", \"qps_per_cycle\": " << json_number(r.qps_per_cycle)
+           << ", \"ratio_to_clp\": " << json_number(r.ratio_to_clp)
+           << ", \"success_share\": " << json_number(r.success_share) << "}"
+           << (i + 1 < rows.size() ? "," : "") << "\n";
+    }
+    text << "  ]";
+    auto sweep_json = [&](const char* name, const char* x, const std::vector<SweepPoint>& pts) {
+      text << ",\n  \"" << name << "\": {\"growth_exponent_wall\": " << json_number(growth(pts, false))
+           << ", \"growth_exponent_cpu\": " << json_number(growth(pts, true)) << ", \"points\": [";
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        text << (i ? ", " : "") << "{\"" << x << "\": " << pts[i].x
+             << ", \"cycle_median_us\": " << json_number(pts[i].wall.median)
+             << ", \"cycle_p99_us\": " << json_number(pts[i].wall.p99)
+             << ", \"cycle_cpu_median_us\": " << json_number(pts[i].cpu.median)
+             << ", \"voxels\": " << json_number(pts[i].voxels) << "}";
+      }
+      text << "]}";
+    };
+    if (o.sweep) {
+      sweep_json("sweep_agents", "agents", agents_sweep);
+      sweep_json("sweep_layers", "layers", layers_sweep);
+    }
+    text << "\n}\n";
+  } else {
+    char line[512];
+    std::snprintf(line, sizeof line, "corpus: %zu inputs (", corpus.size());
+    text << line;
+    for (std::size_t g = 0; g < groups.size(); ++g) text << (g ? ", " : "") << groups[g];
+    text << "), " << cycles << " cycles per method and backend\n";
+    text << "times in us; wall = steady clock (PlanResult::timing.total_us), cpu = thread CPU time;\n"
+            "qp = median time of one QP solve; ratio = wall median / the method's CLP wall median\n\n";
+    std::snprintf(line, sizeof line, "%-12s %-10s %-18s %7s %8s %8s %9s %8s %8s %7s %6s %6s\n",
+                  "method", "backend", "group", "median", "p99", "max", "cpu-med", "cpu-p99",
+                  "qp-med", "QPs", "ratio", "ok");
+    text << line;
+    for (const Row& r : rows) {
+      // The whole corpus for every method; per group for the first method.
+      if (r.group != "all" && r.method != methods->front().name) continue;
+      std::snprintf(line, sizeof line,
+                    "%-12s %-10s %-18s %7.0f %8.0f %8.0f %9.0f %8.0f %8.1f %7.2f %6.2f %5.0f%%\n",
+                    r.method.c_str(), r.backend.c_str(), r.group.c_str(), r.wall.median, r.wall.p99,
+                    r.wall.max, r.cpu.median, r.cpu.p99, r.qp.median, r.qps_per_cycle, r.ratio_to_clp,
+                    100.0 * r.success_share);
+      text << line;
+    }
+    auto sweep_table = [&](const char* title, const char* x, const std::vector<SweepPoint>& pts) {
+      text << "\n" << title << " (" << methods->front().name << ", " << backends.front().first
+           << "): growth exponent of (t - t_first) " << json_number(growth(pts, false))
+           << " wall, " << json_number(growth(pts, true)) << " cpu (1 = linear)\n";
+      std::snprintf(line, sizeof line, "%8s %8s %8s %9s %8s\n", x, "median", "p99", "cpu-med", "voxels");
+      text << line;
+      for (const SweepPoint& p : pts) {
+        std::snprintf(line, sizeof line, "%8d %8.0f %8.0f %9.0f %8.1f\n", p.x, p.wall.median,
+                      p.wall.p99, p.cpu.median, p.voxels);
+        text << line;
+      }
+    };
+    if (o.sweep) {
+      sweep_table("sweep over agents in range", "agents", agents_sweep);
+      sweep_table("sweep over time layers", "layers", layers_sweep);
+    }
+  }
+  std::fputs(text.str().c_str(), stdout);
+  if (!o.output.empty()) {
+    std::ofstream out(o.output);
+    out << text.str();
+    if (!out) {
+      std::fprintf(stderr, "asvp bench: cannot write %s\n", o.output.c_str());
+      return kExitFailed;
+    }
+  }
+  return kExitOk;
+}
+
+Runner register_bench(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand(
+      "bench", "Time the planning cycle over the seeded benchmark corpus, per method and QP backend");
+  auto opts = std::make_shared<BenchOptions>();
+  sub->add_option("--methods", opts->methods, "Comma-separated methods (names or .json files)")
+      ->capture_default_str();
+  sub->add_option("--backends", opts->backends, "Comma-separated QP backends: active-set, clp")
+      ->capture_default_str();
+  sub->add_option("--cycles", opts->cycles,
+                  "Planning cycles per method and backend (0 = one pass over the corpus)")
+      ->capture_default_str();
+  sub->add_flag("--json", opts->json, "Print JSON instead of the table");
+  sub->add_option("--output", opts->output, "Also write what is printed to this file");
+  sub->add_flag("--sweep", opts->sweep,
+                "Also sweep the number of agents (0..200) and of time layers (4..16)");
+  sub->add_flag("--no-us101", opts->no_us101, "Leave the US-101 scenes out of the corpus");
+  sub->add_option("--us101-dir", opts->us101_dir,
+                  "Directory of the CommonRoad US-101 scenes (read, never copied)")
+      ->capture_default_str();
+  sub->add_option("--minutes", opts->minutes, "Simulated minutes per closed-loop corpus run")
+      ->capture_default_str();
+  return [opts] { return run_bench(*opts); };
+}
+
+}  // namespace
+
+ASVP_CLI_COMMAND(bench, 40, register_bench)
+
+}  // namespace asvp::cli

@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, AddressSanitizer + UndefinedBehaviorSanitizer) and runs
+# each for a given time on a working copy of its seed corpus; prints executions, corpus size
+# and crashes per target and writes them to <build>/fuzz-summary.txt.
+#
+#   scripts/fuzz.sh [-B build-dir] [-j jobs] [--build-only] [--merge] [--max-len N] SECONDS [TARGET...]
+#
+#   SECONDS      run time per target (libFuzzer -max_total_time)
+#   TARGET       planner snapshot commonroad ngsim highd citysim i80_pairs params (default: all)
+#   -B DIR       build directory (default build/fuzz)
+#   -j N         parallel fuzzing jobs per target (libFuzzer -fork=N; default 1)
+#   --build-only configure and build, do not run
+#   --merge      afterwards, minimise the working corpus into fuzz/corpus/<target> (-merge=1)
+#   --max-len N  largest generated input in bytes (default 4096)
+#
+# Needs Debian's clang and libclang-rt-14-dev (the libFuzzer runtime); llvm-symbolizer (package
+# llvm) for symbolised stack traces. Crash, leak, timeout and out-of-memory reproducers land in
+# <build>/fuzz-artifacts/<target>/; copy a reproducer to tests/fuzz_regression/crashes/<target>/
+# to replay it in the normal test run (fuzz_crash.<target>).
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build="$here/build/fuzz"
+jobs=1
+build_only=0
+merge=0
+max_len=4096
+all_targets=(planner snapshot commonroad ngsim highd citysim i80_pairs params)
+args=()
+while (($#)); do
+  case "$1" in
+    -B) build=$(realpath -m "$2"); shift 2 ;;
+    -j) jobs=$2; shift 2 ;;
+    --build-only) build_only=1; shift ;;
+    --merge) merge=1; shift ;;
+    --max-len) max_len=$2; shift 2 ;;
+    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    *) args+=("$1"); shift ;;
+  esac
+done
+if ((build_only == 0)) && ((${#args[@]} == 0)); then
+  echo "usage: scripts/fuzz.sh [-B dir] [-j jobs] [--build-only] [--merge] SECONDS [TARGET...]" >&2
+  exit 2
+fi
+seconds=0
+if ((build_only == 0)); then
+  seconds=${args[0]}
+  args=("${args[@]:1}")
+fi
+targets=("${args[@]}")
+if ((${#args[@]} == 0)); then targets=("${all_targets[@]}"); fi
+
+command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (apt-get install clang libclang-rt-14-dev)" >&2; exit 2; }
+
+if [[ ! -f "$build/CMakeCache.txt" ]]; then
+  CC=clang CXX=clang++ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DASVP_BUILD_FUZZERS=ON -DASVP_SANITIZE=ON -DASVP_BUILD_TESTS=OFF -DASVP_BUILD_APPS=OFF \
+    -DASVP_BUILD_PYTHON=OFF -DASVP_BUILD_BENCHMARKS=OFF >/dev/null
+fi
+build_targets=()
+for t in "${targets[@]}"; do build_targets+=("asvp_fuzz_$t"); done
+cmake --build "$build" --target "${build_targets[@]}"
+((build_only)) && exit 0
+
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+summary="$build/fuzz-summary.txt"
+printf "%-11s %8s %12s %8s %8s %s\n" target seconds executions exec/s corpus crashes | tee "$summary"
+status=0
+for t in "${targets[@]}"; do
+  work="$build/fuzz-corpus/$t"
+  artifacts="$build/fuzz-artifacts/$t"
+  mkdir -p "$work" "$artifacts"
+  cp -n "$here/fuzz/corpus/$t"/* "$work/" 2>/dev/null || true
+  log="$build/fuzz-$t.log"
+  fork=()
+  ((jobs > 1)) && fork=(-fork="$jobs" -ignore_crashes=1)
+  set +e
+  "$build/fuzz/asvp_fuzz_$t" "$work" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
+    -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$artifacts/" "${fork[@]}" >"$log" 2>&1
+  rc=$?
+  set -e
+  execs=$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -oE '[0-9]+$' | awk '{s+=$1} END {print s+0}')
+  if [[ "$execs" == 0 ]]; then  # -fork prints no final stats: take the last progress line
+    execs=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#')
+    execs=${execs:-0}
+  fi
+  rate=$(awk -v e="$execs" -v s="$seconds" 'BEGIN {printf "%d", (s > 0 ? e / s : 0)}')
+  corpus=$(find "$work" -type f | wc -l)
+  crashes=$(find "$artifacts" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
+  printf "%-11s %8s %12s %8s %8s %s\n" "$t" "$seconds" "$execs" "$rate" "$corpus" "$crashes" | tee -a "$summary"
+  if ((rc != 0 || crashes > 0)); then
+    status=1
+    echo "  $t: libFuzzer exit $rc; log $log; reproducers in $artifacts" | tee -a "$summary"
+  fi
+  if ((merge)); then
+    mkdir -p "$build/fuzz-merged/$t"
+    "$build/fuzz/asvp_fuzz_$t" -merge=1 -max_len="$max_len" "$build/fuzz-merged/$t" "$here/fuzz/corpus/$t" "$work" \
+      >"$build/fuzz-merge-$t.log" 2>&1 || true
+    cp -n "$build/fuzz-merged/$t"/* "$here/fuzz/corpus/$t/" 2>/dev/null || true
+  fi
+done
+exit $status

@@ -1,0 +1,462 @@
+// The planner's fast path against the reference path, bit for bit.
+//
+// The planner builds its axis QPs with detail::AxisQpBuilder (constant matrices kept per
+// segment count) and verifies with detail::verify_trajectory_fast (cached derivative control
+// points, closed-form curvature screen, bounding-circle collision screen). The public stage
+// functions build_axis_qp(), verify_trajectory() and first_collision_time() remain the plain
+// reference implementations. These tests compare
+//  - every stage of the fast path with its reference on a corpus of random and dense highway
+//    snapshots under every method variant (bitwise: same doubles, same decisions, same
+//    messages), including corrupted trajectories that fail each check;
+//  - the whole planning cycle with a reference cycle composed of the public stage functions
+//    (the planner's algorithm as it was before the fast path), trajectories bit-identical.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "asvp/planner.hpp"
+#include "asvp/trajectory_qp.hpp"
+#include "asvp/verification.hpp"
+#include "bezier/curve_cache.hpp"
+#include "planner/fast_verification.hpp"
+#include "qp/axis_qp_builder.hpp"
+#include "scenes.hpp"
+
+namespace asvp {
+namespace {
+
+// ------------------------------------------------------------------ corpus
+
+// Dense traffic on a straight 4-lane road: `agents` agents within +-95 m of the ego.
+PlanningInput dense_snapshot(std::mt19937_64& rng, int agents) {
+  std::uniform_real_distribution<double> s_dist(-95.0, 95.0), v_dist(8.0, 20.0), ego_v(5.0, 20.0);
+  std::uniform_int_distribution<int> lane_dist(0, 3);
+  PlanningInput in = test::straight_input(4, lane_dist(rng), ego_v(rng));
+  for (int k = 0; k < agents; ++k) {
+    const int lane = lane_dist(rng);
+    const double s = s_dist(rng);
+    if (std::abs(s) < 7.0 && std::abs(test::kLaneWidth * lane - in.ego.cartesian.y) < 2.5) continue;
+    test::add_agent(in, 1 + k, lane, s, v_dist(rng));
+  }
+  return in;
+}
+
+std::vector<PlanningInput> corpus() {
+  std::vector<PlanningInput> inputs;
+  std::mt19937_64 rng(2024);
+  for (int i = 0; i < 150; ++i) inputs.push_back(test::random_snapshot(rng));
+  for (int i = 0; i < 60; ++i) inputs.push_back(dense_snapshot(rng, 10 + 2 * i));
+  return inputs;
+}
+
+// The method variants of the paper (as data/methods.cpp defines them) plus a hard front limit
+// with the full objective, so every branch of the QP builder and verification runs.
+std::vector<std::pair<std::string, PlannerParams>> variants() {
+  std::vector<std::pair<std::string, PlannerParams>> v;
+  v.emplace_back("asvp", PlannerParams{});
+  PlannerParams stv;
+  stv.uniform_layers = true;
+  stv.tail_removal = false;
+  stv.lateral_reachability = false;
+  stv.objective = ObjectiveMode::kJerkOnly;
+  stv.front_agent = FrontAgentMode::kHardDistance;
+  v.emplace_back("stv", stv);
+  PlannerParams fixed_count;
+  fixed_count.tail_removal = false;
+  v.emplace_back("fixed-count", fixed_count);
+  PlannerParams fixed_dt;
+  fixed_dt.uniform_layers = true;
+  v.emplace_back("fixed-dt", fixed_dt);
+  PlannerParams jerk_end;
+  jerk_end.objective = ObjectiveMode::kJerkEnd;
+  v.emplace_back("jerk-end", jerk_end);
+  PlannerParams hard;
+  hard.front_agent = FrontAgentMode::kHardDistance;
+  v.emplace_back("hard-front", hard);
+  return v;
+}
+
+// ------------------------------------------------------------------ bitwise comparisons
+
+template <class M>
+bool same_bits(const M& a, const M& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         (a.size() == 0 ||
+          std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0);
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+bool same_problem(const QpProblem& a, const QpProblem& b) {
+  return same_bits(a.hessian, b.hessian) && same_bits(a.gradient, b.gradient) &&
+         same_bits(a.eq_matrix, b.eq_matrix) && same_bits(a.eq_rhs, b.eq_rhs) &&
+         same_bits(a.in_matrix, b.in_matrix) && same_bits(a.in_lower, b.in_lower) &&
+         same_bits(a.in_upper, b.in_upper);
+}
+
+bool same_curve(const PiecewiseBezier& a, const PiecewiseBezier& b) {
+  return a.knots() == b.knots() && a.control_points().size() == b.control_points().size() &&
+         (a.control_points().empty() ||
+          std::memcmp(a.control_points().data(), b.control_points().data(),
+                      sizeof(double) * a.control_points().size()) == 0);
+}
+
+bool same_trajectory(const Trajectory& a, const Trajectory& b) {
+  return same_curve(a.s(), b.s()) && same_curve(a.d(), b.d());
+}
+
+// ------------------------------------------------------------------ the reference cycle
+
+// What the planner's first attempt and tail removal see: the reference stage functions.
+struct ReferenceCandidate {
+  CandidateFailure failure = CandidateFailure::kNotAttempted;
+  std::string reason;
+  int layers_used = 0;
+  int qps_solved = 0;
+  double qp_objective = 0.0;
+  Trajectory trajectory;
+};
+
+// The planner's solve_candidate() as it was before the fast path (src/planner/planner.cpp at
+// the introduction of the fast path), on the public stage functions.
+ReferenceCandidate reference_candidate(const VoxelSequence& seq, const VoxelSet& voxels,
+                                       const SceneBuild& built, const PlannerParams& params,
+                                       QpSolver& solver) {
+  ReferenceCandidate cand;
+  const Scene& scene = built.scene;
+  const Corridor full = build_corridor(voxels, seq, scene, params);
+  const int full_len = static_cast<int>(full.segments.size());
+  const int keep_switch = seq.switch_layer >= 0 ? seq.switch_layer + 2 : 1;
+  const int min_len = std::min(full_len, std::max(params.min_layers, keep_switch));
+  const double s_origin = scene.ego.s;
+  const AxisState s0{0.0, scene.ego.s_dot, scene.ego.s_ddot};
+  const AxisState d0{scene.ego.d, scene.ego.d_dot, scene.ego.d_ddot};
+  cand.failure = CandidateFailure::kQpFailed;
+  for (int len = full_len; len >= min_len; --len) {
+    Corridor corridor = full;
+    corridor.segments.resize(len);
+    const std::vector<double> knots = corridor_knots(corridor);
+    const auto s_limits = axis_limits(Axis::kS, knots, s0.velocity, s0.accel, params);
+    const auto d_limits = axis_limits(Axis::kD, knots, d0.velocity, d0.accel, params);
+    Corridor local = corridor;
+    for (CorridorSegment& seg : local.segments) {
+      seg.s = {seg.s.lo - s_origin, seg.s.hi - s_origin};
+      seg.alpha_s -= s_origin;
+      seg.hard_front_limit -= s_origin;
+    }
+    const QpProblem qs = build_axis_qp(Axis::kS, local, s0, s_limits, params);
+    const QpProblem qd = build_axis_qp(Axis::kD, corridor, d0, d_limits, params);
+    cand.layers_used = len;
+    const QpSolution xs = solver.solve(qs);
+    ++cand.qps_solved;
+    QpSolution xd;
+    if (xs.status == QpStatus::kSolved) {
+      xd = solver.solve(qd);
+      ++cand.qps_solved;
+    }
+    if (xs.status != QpStatus::kSolved || xd.status != QpStatus::kSolved) {
+      cand.failure = CandidateFailure::kQpFailed;
+      cand.reason = xs.status != QpStatus::kSolved ? std::string("s QP ") + to_string(xs.status)
+                                                   : std::string("d QP ") + to_string(xd.status);
+    } else {
+      const Eigen::VectorXd s_points = xs.x.array() + s_origin;
+      Trajectory trajectory(
+          PiecewiseBezier(knots, std::vector<double>(s_points.data(), s_points.data() + s_points.size())),
+          PiecewiseBezier(knots, std::vector<double>(xd.x.data(), xd.x.data() + xd.x.size())),
+          built.reference);
+      const VerificationReport report =
+          verify_trajectory(trajectory, corridor, scene.ego, s_limits, d_limits, scene, params);
+      if (report.ok) {
+        cand.failure = CandidateFailure::kNone;
+        cand.reason.clear();
+        cand.qp_objective = xs.objective + xd.objective;
+        cand.trajectory = std::move(trajectory);
+        return cand;
+      }
+      cand.failure = CandidateFailure::kVerificationFailed;
+      cand.reason = report.reason;
+    }
+    if (!params.tail_removal) break;
+  }
+  return cand;
+}
+
+TEST(FastPath, PlanningCyclesAreBitIdenticalToTheReferenceCycle) {
+  const auto inputs = corpus();
+  int compared = 0, successes = 0;
+  for (const auto& [name, params] : variants()) {
+    Planner planner(params);
+    auto solver = make_qp_solver(params.qp_backend);
+    const std::vector<double> knots = params.effective_knots();
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      const std::string where = name + " input " + std::to_string(i);
+      const PlanResult fast = planner.plan(inputs[i]);
+      const SceneBuild built = build_scene(inputs[i], params);
+      if (built.status != Status::kSuccess) continue;
+      const VoxelSet voxels = generate_voxels(built.scene, knots, params);
+      const VoxelGraph graph = build_voxel_graph(voxels, built.scene, params);
+      const auto sequences = search_sequences(voxels, graph);
+      for (int b = 0; b < 3; ++b) {
+        const Candidate& got = fast.candidates[b];
+        if (!built.scene.lanes[static_cast<int>(target_lane(static_cast<Behavior>(b)))].exists ||
+            !sequences[b]) {
+          continue;
+        }
+        const ReferenceCandidate want = reference_candidate(*sequences[b], voxels, built, params, *solver);
+        ++compared;
+        ASSERT_EQ(got.failure, want.failure) << where << " behaviour " << b;
+        EXPECT_EQ(got.reason, want.reason) << where << " behaviour " << b;
+        EXPECT_EQ(got.layers_used, want.layers_used) << where << " behaviour " << b;
+        EXPECT_EQ(got.qps_solved, want.qps_solved) << where << " behaviour " << b;
+        EXPECT_TRUE(same_bits(got.qp_objective, want.qp_objective)) << where << " behaviour " << b;
+        EXPECT_TRUE(same_trajectory(got.trajectory, want.trajectory)) << where << " behaviour " << b;
+        successes += want.failure == CandidateFailure::kNone ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(compared, 1500);
+  EXPECT_GT(successes, 800);
+}
+
+// ------------------------------------------------------------------ stage by stage
+
+// Every full-length and shortened corridor of the corpus, as the planner builds them.
+struct CorridorCase {
+  PlannerParams params;
+  Corridor corridor;  // d axis (absolute)
+  Corridor local;     // s axis (relative to the ego)
+  AxisState s0, d0;
+  std::vector<SegmentLimits> s_limits, d_limits;
+  SceneBuild built;
+};
+
+std::vector<CorridorCase> corridor_cases() {
+  std::vector<CorridorCase> cases;
+  const auto inputs = corpus();
+  for (const auto& [name, params] : variants()) {
+    const std::vector<double> knots = params.effective_knots();
+    for (std::size_t i = 0; i < inputs.size(); i += 2) {
+      SceneBuild built = build_scene(inputs[i], params);
+      if (built.status != Status::kSuccess) continue;
+      const Scene& scene = built.scene;
+      const VoxelSet voxels = generate_voxels(scene, knots, params);
+      const auto sequences = search_sequences(voxels, build_voxel_graph(voxels, scene, params));
+      for (const auto& seq : sequences) {
+        if (!seq) continue;
+        const Corridor full = build_corridor(voxels, *seq, scene, params);
+        for (std::size_t len = full.segments.size(); len >= 1; --len) {
+          CorridorCase c;
+          c.params = params;
+          c.corridor = full;
+          c.corridor.segments.resize(len);
+          c.local = c.corridor;
+          for (CorridorSegment& seg : c.local.segments) {
+            seg.s = {seg.s.lo - scene.ego.s, seg.s.hi - scene.ego.s};
+            seg.alpha_s -= scene.ego.s;
+            seg.hard_front_limit -= scene.ego.s;
+          }
+          c.s0 = {0.0, scene.ego.s_dot, scene.ego.s_ddot};
+          c.d0 = {scene.ego.d, scene.ego.d_dot, scene.ego.d_ddot};
+          const auto k = corridor_knots(c.corridor);
+          c.s_limits = axis_limits(Axis::kS, k, c.s0.velocity, c.s0.accel, params);
+          c.d_limits = axis_limits(Axis::kD, k, c.d0.velocity, c.d0.accel, params);
+          c.built = built;
+          cases.push_back(std::move(c));
+        }
+      }
+    }
+  }
+  return cases;
+}
+
+TEST(FastPath, AxisQpBuilderGivesBuildAxisQpsProblemBitForBit) {
+  const auto cases = corridor_cases();
+  ASSERT_GT(cases.size(), 500U);
+  // One builder for all cases and variants: the kept matrices must follow every change of
+  // segment count, durations (uniform layers) and weights.
+  detail::AxisQpBuilder builder;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const CorridorCase& c = cases[i];
+    const QpProblem want_s = build_axis_qp(Axis::kS, c.local, c.s0, c.s_limits, c.params);
+    const QpProblem want_d = build_axis_qp(Axis::kD, c.corridor, c.d0, c.d_limits, c.params);
+    EXPECT_TRUE(same_problem(builder.build(Axis::kS, c.local, c.s0, c.s_limits, c.params), want_s)) << i;
+    EXPECT_TRUE(same_problem(builder.build(Axis::kD, c.corridor, c.d0, c.d_limits, c.params), want_d)) << i;
+  }
+  // Outside the preconditions: build_axis_qp's invalid problem.
+  Corridor empty;
+  EXPECT_FALSE(builder.build(Axis::kS, empty, {}, {}, PlannerParams{}).check().empty());
+}
+
+TEST(FastPath, AxisLimitsIntoEqualsAxisLimits) {
+  const PlannerParams params;
+  const std::vector<double> knots = params.effective_knots();
+  std::vector<SegmentLimits> into;
+  for (double v0 : {-1.0, 0.0, 5.0, 19.9, 20.0, 24.0}) {
+    for (double a0 : {-3.5, -2.0, 0.0, 1.0, 2.5}) {
+      for (Axis axis : {Axis::kS, Axis::kD}) {
+        const auto want = axis_limits(axis, knots, v0, a0, params);
+        detail::axis_limits_into(axis, knots, v0, a0, params, into);
+        ASSERT_EQ(into.size(), want.size());
+        for (std::size_t i = 0; i < want.size(); ++i) {
+          EXPECT_TRUE(same_bits(into[i].velocity.lo, want[i].velocity.lo) &&
+                      same_bits(into[i].velocity.hi, want[i].velocity.hi) &&
+                      same_bits(into[i].acceleration.lo, want[i].acceleration.lo) &&
+                      same_bits(into[i].acceleration.hi, want[i].acceleration.hi) &&
+                      same_bits(into[i].jerk.lo, want[i].jerk.lo) &&
+                      same_bits(into[i].jerk.hi, want[i].jerk.hi))
+              << v0 << " " << a0 << " segment " << i;
+        }
+      }
+    }
+  }
+}
+
+// Solved trajectories of the corpus (the planner's results), for the verification tests.
+struct SolvedCase {
+  PlanResult result;
+  std::vector<SegmentLimits> s_limits, d_limits;
+  PlannerParams params;
+};
+
+std::vector<SolvedCase> solved_cases() {
+  std::vector<SolvedCase> out;
+  const auto inputs = corpus();
+  for (const auto& [name, params] : variants()) {
+    Planner planner(params);
+    for (const auto& in : inputs) {
+      SolvedCase c;
+      c.result = planner.plan(in);
+      if (!c.result.ok()) continue;
+      const Candidate& cand = c.result.candidates[static_cast<int>(c.result.behavior)];
+      const auto k = corridor_knots(cand.corridor);
+      const Scene& scene = c.result.scene;
+      c.s_limits = axis_limits(Axis::kS, k, scene.ego.s_dot, scene.ego.s_ddot, params);
+      c.d_limits = axis_limits(Axis::kD, k, scene.ego.d_dot, scene.ego.d_ddot, params);
+      c.params = params;
+      out.push_back(std::move(c));
+    }
+  }
+  return out;
+}
+
+TEST(FastPath, CurveCacheEvaluatesBitIdentically) {
+  const auto cases = solved_cases();
+  ASSERT_GT(cases.size(), 300U);
+  detail::CurveCache cache;
+  for (std::size_t i = 0; i < cases.size(); i += 3) {
+    for (const PiecewiseBezier* curve : {&cases[i].result.trajectory.s(), &cases[i].result.trajectory.d()}) {
+      cache.assign(*curve);
+      ASSERT_EQ(cache.segment_count(), curve->segment_count());
+      for (double t = -0.1; t <= curve->end_time() + 0.1; t += 0.0137) {
+        for (int order = 0; order < detail::CurveCache::kOrders; ++order) {
+          ASSERT_TRUE(same_bits(cache.evaluate(t, order), curve->evaluate(t, order)))
+              << i << " t " << t << " order " << order;
+        }
+      }
+      for (int seg = 0; seg < curve->segment_count(); ++seg) {
+        for (int order = 0; order < detail::CurveCache::kOrders; ++order) {
+          const Eigen::VectorXd want = curve->derivative_control_points(seg, order);
+          for (Eigen::Index k = 0; k < want.size(); ++k) {
+            ASSERT_TRUE(same_bits(cache.control_points(seg, order)[k], want(k)))
+                << i << " segment " << seg << " order " << order;
+          }
+        }
+      }
+    }
+  }
+}
+
+void expect_same_report(const VerificationReport& fast, const VerificationReport& ref,
+                        const std::string& where) {
+  EXPECT_EQ(fast.ok, ref.ok) << where;
+  EXPECT_EQ(fast.reason, ref.reason) << where;
+  EXPECT_TRUE(same_bits(fast.worst_violation, ref.worst_violation)) << where;
+}
+
+// A copy of `t` with every control point of one axis transformed.
+Trajectory transformed(const Trajectory& t, bool s_axis, double scale, double shift) {
+  std::vector<double> cp = (s_axis ? t.s() : t.d()).control_points();
+  for (std::size_t k = 0; k < cp.size(); ++k) cp[k] = cp[k] * scale + shift * static_cast<double>(k % 3);
+  PiecewiseBezier changed(t.s().knots(), cp);
+  return s_axis ? Trajectory(changed, t.d(), t.reference()) : Trajectory(t.s(), changed, t.reference());
+}
+
+TEST(FastPath, VerificationDecidesAndReportsLikeTheReference) {
+  const auto cases = solved_cases();
+  detail::VerificationWorkspace ws;
+  int failures_seen = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const SolvedCase& c = cases[i];
+    const Candidate& cand = c.result.candidates[static_cast<int>(c.result.behavior)];
+    const Scene& scene = c.result.scene;
+    std::vector<Trajectory> trials{c.result.trajectory};
+    // Corrupted versions fail corridor, limit, continuity, initial-state, curvature and
+    // collision checks in turn (whichever comes first) -- both paths must agree on which.
+    trials.push_back(transformed(c.result.trajectory, false, 1.0, 0.02 * static_cast<double>(i % 7)));
+    trials.push_back(transformed(c.result.trajectory, false, 1.0 + 0.5 * static_cast<double>(i % 5), 0.0));
+    trials.push_back(transformed(c.result.trajectory, true, 1.0, 1e-7 * static_cast<double>(i % 11)));
+    trials.push_back(transformed(c.result.trajectory, true, 0.98, 0.0));
+    for (std::size_t k = 0; k < trials.size(); ++k) {
+      const std::string where = "case " + std::to_string(i) + " trial " + std::to_string(k);
+      const VerificationReport ref = verify_trajectory(trials[k], cand.corridor, scene.ego, c.s_limits,
+                                                       c.d_limits, scene, c.params);
+      const VerificationReport fast = detail::verify_trajectory_fast(
+          trials[k], cand.corridor, scene.ego, c.s_limits, c.d_limits, scene, c.params, ws);
+      expect_same_report(fast, ref, where);
+      failures_seen += ref.ok ? 0 : 1;
+      // The collision check alone, at the planner's step and a finer one (the tests' 0.01 s).
+      for (double dt : {c.params.verification_dt, 0.01}) {
+        int agent_ref = -2, agent_fast = -2;
+        const double t_ref = first_collision_time(trials[k], scene, dt, &agent_ref);
+        const double t_fast = detail::first_collision_time_fast(trials[k], scene, dt, &agent_fast, ws);
+        EXPECT_TRUE(same_bits(t_ref, t_fast)) << where << " dt " << dt;
+        EXPECT_EQ(agent_ref, agent_fast) << where << " dt " << dt;
+      }
+    }
+  }
+  EXPECT_GT(failures_seen, 100);  // the corrupted trials do exercise the failure paths
+}
+
+// Collisions and curvature near the limit, constructed: an agent placed on the trajectory, and
+// a tight curvature limit, so that the screens' fallbacks decide.
+TEST(FastPath, ScreensFallBackToTheExactChecksAtTheirBoundaries) {
+  const auto cases = solved_cases();
+  detail::VerificationWorkspace ws;
+  int hits = 0, curvature_failures = 0;
+  for (std::size_t i = 0; i < cases.size(); i += 4) {
+    const SolvedCase& c = cases[i];
+    const Candidate& cand = c.result.candidates[static_cast<int>(c.result.behavior)];
+    Scene scene = c.result.scene;
+    const FrenetState mid = c.result.trajectory.frenet_at(2.0);
+    FrenetAgent blocker;
+    blocker.id = 9999;
+    blocker.s = mid.s - 3.0 * static_cast<double>(i % 3);
+    blocker.d = mid.d + 0.3 * static_cast<double>(i % 5) - 0.6;
+    blocker.speed = 0.0;
+    scene.agents.push_back(blocker);
+    PlannerParams params = c.params;
+    params.curvature_max = 1e-4 * static_cast<double>(i % 9);
+    const VerificationReport ref = verify_trajectory(c.result.trajectory, cand.corridor, scene.ego,
+                                                     c.s_limits, c.d_limits, scene, params);
+    const VerificationReport fast = detail::verify_trajectory_fast(
+        c.result.trajectory, cand.corridor, scene.ego, c.s_limits, c.d_limits, scene, params, ws);
+    expect_same_report(fast, ref, "case " + std::to_string(i));
+    curvature_failures += ref.reason.rfind("curvature", 0) == 0 ? 1 : 0;
+    int a_ref = -2, a_fast = -2;
+    const double t_ref = first_collision_time(c.result.trajectory, scene, 0.05, &a_ref);
+    const double t_fast = detail::first_collision_time_fast(c.result.trajectory, scene, 0.05, &a_fast, ws);
+    EXPECT_TRUE(same_bits(t_ref, t_fast)) << i;
+    EXPECT_EQ(a_ref, a_fast) << i;
+    hits += t_ref >= 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(hits, 20);
+  EXPECT_GT(curvature_failures, 5);
+}
+
+}  // namespace
+}  // namespace asvp
