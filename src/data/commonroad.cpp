@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 #include <set>
@@ -128,6 +129,9 @@ bool read_state(const pugi::xml_node& s, RecordedState& out, const std::string& 
 // ------------------------------------------------------------------ geometry of lanelets
 
 double dist(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+/// Longest lanelet bound accepted [m] (real lanelets are metres to a few kilometres long).
+constexpr double kMaxLaneletLength = 1e5;
 
 std::vector<double> cumulative(const std::vector<Vec2>& pts) {
   std::vector<double> c(pts.size(), 0.0);
@@ -349,6 +353,17 @@ Expected<RecordedScene> parse_document(const pugi::xml_document& doc, const std:
     const std::string ctx = "lanelet " + std::to_string(l.id);
     if (!lanelet_ids.insert(l.id).second) return make_error(origin + ": " + ctx + ": duplicate lanelet id");
     if (!read_bound(ln, "leftBound", l.left, ctx, r) || !read_bound(ln, "rightBound", l.right, ctx, r)) return fail();
+    // The lane smoothing resamples every LaneSmoothing::step: a bound of absurd length would ask
+    // for more points than memory holds (or overflow the count), so such a lanelet is an error.
+    for (const auto* bound : {&l.left, &l.right}) {
+      const double length = cumulative(*bound).back();
+      if (!std::isfinite(length) || length > kMaxLaneletLength) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.6g", length);
+        return make_error(origin + ": " + ctx + ": " + (bound == &l.left ? "leftBound" : "rightBound") + " is " + buf +
+                          " m long (at most 100 km per lanelet)");
+      }
+    }
     for (const char* kind : {"predecessor", "successor"}) {
       for (pugi::xml_node p = ln.child(kind); p; p = p.next_sibling(kind)) {
         int ref = 0;

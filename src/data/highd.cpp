@@ -132,6 +132,9 @@ Expected<RecordedScene> parse_highd(std::string_view tracks, std::string_view re
       if (!(v[4] > 0.0) || !(v[5] > 0.0))
         return make_error(csv::where(origin, row.line, v[4] > 0.0 ? "height" : "width") + ": must be > 0");
       const long long id = static_cast<long long>(v[1]);
+      // Split tracks get the ids id + k * 100000 (csv::track_id): larger ids could collide.
+      if (id < 0 || id >= 100000)
+        return make_error(csv::where(origin, row.line, "id") + ": expected 0 .. 99999, got " + std::to_string(id));
       const auto dit = direction.find(id);
       if (dit == direction.end())
         return make_error(csv::where(origin, row.line, "id") + ": vehicle " + std::to_string(id) + " is not in tracksMeta");

@@ -12,6 +12,11 @@
 
 namespace asvp::data {
 
+namespace {
+/// Integers of the file are stored as int; frames up to +-999999999 leave room for frame + 1.
+constexpr long long kIntLimit = 999999999LL;
+}  // namespace
+
 Expected<std::string> read_maybe_gzip(const std::string& path) {
   try {
     std::ifstream f(path, std::ios::binary);
@@ -79,6 +84,10 @@ Expected<std::vector<CarFollowingPair>> parse_i80_pairs(std::string_view text, c
         long long v = 0;
         if (!err && !csv::parse_int(field(name), v))
           err = make_error(csv::where(origin, row.line, name) + ": expected an integer, got " + csv::quoted(field(name)));
+        // Stored as int: a larger value would wrap silently.
+        if (!err && (v < -kIntLimit || v > kIntLimit))
+          err = make_error(csv::where(origin, row.line, name) + ": expected an integer of at most 9 digits, got " +
+                           csv::quoted(field(name)));
         return static_cast<int>(v);
       };
       const std::string id(csv::trim(field("pair_id")));
@@ -112,7 +121,7 @@ Expected<std::vector<CarFollowingPair>> parse_i80_pairs(std::string_view text, c
       // A frame gap inside a pair (2 of the 106 shipped pairs have one) starts a new segment
       // "<pair_id>#<k>": the replay needs consecutive frames.
       if (it != seen.end() && it->second + 1 == pairs.size() && !pairs.back().samples.empty() &&
-          s.frame > pairs.back().samples.back().frame + 1) {
+          static_cast<long long>(s.frame) > static_cast<long long>(pairs.back().samples.back().frame) + 1) {
         CarFollowingPair next = pairs.back();
         next.samples.clear();
         const std::size_t hash = next.pair_id.find('#');

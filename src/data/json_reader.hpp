@@ -40,6 +40,72 @@ inline std::string join_path(const std::string& path, std::string_view key) {
   return path.empty() ? std::string(key) : path + "." + std::string(key);
 }
 
+/// Where the parser is inside a document, for errors nlohmann::json reports without a field
+/// (number overflow) and for what it accepts silently (the same key twice in an object: the
+/// reader's rule is that nothing passes silently).
+class PathTracker {
+ public:
+  /// The parser callback (always keeps the value; the first duplicate key is remembered).
+  /// Frames keep only their own key / index, so deep nesting costs memory linear in depth.
+  bool on_event(int /*depth*/, Json::parse_event_t event, const Json& parsed) {
+    using E = Json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        // In an array, a nested container starts the next element.
+        if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+        frames_.push_back({event == E::array_start, -1, {}, {}});
+        break;
+      case E::object_end:
+      case E::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        break;
+      case E::key:
+        if (!frames_.empty() && parsed.is_string()) {
+          Frame& f = frames_.back();
+          f.key = parsed.get<std::string>();
+          if (!f.keys.insert(f.key).second && !duplicate_)
+            duplicate_ = path(false) + ": the key appears twice in the same object";
+        }
+        break;
+      case E::value:
+        if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+        break;
+    }
+    return true;
+  }
+  /// Path of the value being read now ("ego.speed", "agents[3]"), "" at the top.
+  [[nodiscard]] std::string pending_path() const { return path(true); }
+  [[nodiscard]] const std::optional<std::string>& duplicate() const { return duplicate_; }
+
+ private:
+  struct Frame {
+    bool array = false;
+    long index = -1;             ///< Elements started so far - 1 (arrays).
+    std::string key;             ///< Last key read (objects).
+    std::set<std::string> keys;  ///< Keys read (objects).
+  };
+  /// The path down to the current member of the innermost container; `pending`: the element
+  /// of the innermost array that is being read (not yet counted).
+  [[nodiscard]] std::string path(bool pending) const {
+    std::string out;
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const Frame& f = frames_[i];
+      const bool last = i + 1 == frames_.size();
+      if (f.array) {
+        // Appended piece by piece: g++ 12 reports a false -Wrestrict on "[" + to_string(..).
+        out += '[';
+        out += std::to_string(f.index + (last && pending ? 1 : 0));
+        out += ']';
+      } else if (!f.key.empty())
+        out = join_path(out, f.key);
+    }
+    return out;
+  }
+  std::vector<Frame> frames_;
+  std::optional<std::string> duplicate_;
+};
+
 /// First error of a whole read; shared by the readers of nested objects.
 struct ErrorSink {
   std::optional<std::string> message;

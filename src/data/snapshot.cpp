@@ -16,6 +16,7 @@ namespace {
 using detail::ErrorSink;
 using detail::Json;
 using detail::ObjectReader;
+using detail::PathTracker;
 
 std::string idx(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
@@ -127,14 +128,24 @@ namespace {
 
 Expected<Snapshot> parse_snapshot_impl(std::string_view text, const PlannerParams& base) {
   Json doc;
-  try {
-    doc = Json::parse(text.begin(), text.end());
-  } catch (const Json::parse_error& e) {
+  PathTracker tracker;
+  const auto strip = [](const std::string& what) {
     // e.what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
-    std::string what = e.what();
     const std::size_t pos = what.find("] ");
-    return make_error("malformed JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
+    return pos == std::string::npos ? what : what.substr(pos + 2);
+  };
+  try {
+    doc = Json::parse(
+        text.begin(), text.end(),
+        [&tracker](int depth, Json::parse_event_t event, Json& parsed) { return tracker.on_event(depth, event, parsed); });
+  } catch (const Json::parse_error& e) {
+    return make_error("malformed JSON: " + strip(e.what()));
+  } catch (const Json::exception& e) {
+    // E.g. out_of_range.406 "number overflow parsing '1e999'": name the field being read.
+    const std::string where = tracker.pending_path();
+    return make_error("malformed JSON: " + (where.empty() ? std::string() : where + ": ") + strip(e.what()));
   }
+  if (tracker.duplicate()) return make_error(*tracker.duplicate());
 
   ErrorSink sink;
   Snapshot snap;

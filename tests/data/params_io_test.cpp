@@ -89,8 +89,8 @@ TEST(ParamsIo, ValuesLandInTheStruct) {
   EXPECT_EQ(p.objective, asvp::ObjectiveMode::kJerkEnd);
   ASSERT_TRUE(set_param_assignment(p, "qp_backend=\"clp\""));
   EXPECT_EQ(p.qp_backend, asvp::QpBackend::kClp);
-  ASSERT_TRUE(set_param_assignment(p, "lateral_target=final_lane"));
-  EXPECT_EQ(p.lateral_target, asvp::LateralTarget::kFinalLane);
+  ASSERT_TRUE(set_param_assignment(p, "lateral_target=voxel_lane"));
+  EXPECT_EQ(p.lateral_target, asvp::LateralTarget::kVoxelLane);
   ASSERT_TRUE(set_param_assignment(p, "front_agent=hard_distance"));
   EXPECT_EQ(p.front_agent, asvp::FrontAgentMode::kHardDistance);
   EXPECT_EQ(*get_param(p, "objective"), "\"jerk_end\"");

@@ -165,14 +165,14 @@ TEST(Snapshot, LateralSpeedGivesAFrenetEgo) {
 TEST(Snapshot, ParamsOverrideEveryKind) {
   const Snapshot s = parse_ok(doc(R"("lane": 1, "s": 0, "speed": 15)", R"(, "params": {
       "v_max": 25, "min_layers": 3, "tail_removal": false, "time_knots": [0, 1, 2.5, 5],
-      "objective": "jerk_only", "lateral_target": "final_lane", "qp_backend": "clp",
+      "objective": "jerk_only", "lateral_target": "voxel_lane", "qp_backend": "clp",
       "front_agent": "hard_distance"})"));
   EXPECT_DOUBLE_EQ(s.params.v_max, 25.0);
   EXPECT_EQ(s.params.min_layers, 3);
   EXPECT_FALSE(s.params.tail_removal);
   EXPECT_EQ(s.params.time_knots, (std::vector<double>{0, 1, 2.5, 5}));
   EXPECT_EQ(s.params.objective, asvp::ObjectiveMode::kJerkOnly);
-  EXPECT_EQ(s.params.lateral_target, asvp::LateralTarget::kFinalLane);
+  EXPECT_EQ(s.params.lateral_target, asvp::LateralTarget::kVoxelLane);
   EXPECT_EQ(s.params.qp_backend, asvp::QpBackend::kClp);
   EXPECT_EQ(s.params.front_agent, asvp::FrontAgentMode::kHardDistance);
   // Untouched fields keep their defaults.

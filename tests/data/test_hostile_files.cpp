@@ -3,8 +3,9 @@
 // stamps, thousands of vehicles; and hostile snapshots carried through to the planner, whose
 // status must name the field. Every case asserts the error text (what and where).
 //
-// Tests whose name starts with KnownBug document defects found by this suite; they fail until
-// the reader is fixed (docs/robustness.md lists each with the proposed fix).
+// Tests whose name starts with KnownBug document defects found by this suite (number overflow
+// without a field, duplicate JSON keys, absurd lanelet lengths, highD ids colliding with split
+// tracks, I-80 frames beyond int); all are fixed in the readers and the tests keep them fixed.
 #include <gtest/gtest.h>
 
 #include <set>
@@ -124,8 +125,15 @@ TEST(KnownBugHostileSnapshot, DuplicateKeysAreErrors) {
 TEST(HostileSnapshot, ThousandsOfAgentsParseAndPlan) {
   std::string doc = R"({"road": {"lanes": 3, "lane_width": 3.5}, "ego": {"lane": 1, "s": 0, "speed": 15}, "agents": [)";
   for (int i = 0; i < 5000; ++i) {
-    doc += (i ? "," : "") + std::string("{\"id\": ") + std::to_string(i) + ", \"lane\": " + std::to_string(i % 3) +
-           ", \"s\": " + std::to_string(20 + 10 * (i / 3)) + ", \"speed\": 12}";
+    // Appended piece by piece: g++ 12 reports a false -Wrestrict on the chained operator+.
+    if (i) doc += ',';
+    doc += "{\"id\": ";
+    doc += std::to_string(i);
+    doc += ", \"lane\": ";
+    doc += std::to_string(i % 3);
+    doc += ", \"s\": ";
+    doc += std::to_string(20 + 10 * (i / 3));
+    doc += ", \"speed\": 12}";
   }
   doc += "]}";
   const auto snap = parse_snapshot(doc);
@@ -502,8 +510,12 @@ TEST(HostileI80Pairs, MalformedRowsNameLineAndColumn) {
   EXPECT_ERROR_CONTAINS(parse_i80_pairs("", "p.csv"), "p.csv: empty file (expected a header line)");
   EXPECT_ERROR_CONTAINS(parse_i80_pairs("pair_id,time\n", "p.csv"), "p.csv:1: missing column duration");
   EXPECT_ERROR_CONTAINS(parse_i80_pairs(kPairsHeader, "p.csv"), "p.csv: no data rows");
-  EXPECT_ERROR_CONTAINS(parse_i80_pairs(kPairsHeader + pair_row("10") + pair_row("12"), "p.csv"),
-                        "p.csv:3: column frame_id: 12 does not follow 10");
+  // A forward gap starts a new segment of the pair (I80Pairs.FrameGapStartsASegment); frames
+  // that go back or repeat are errors.
+  EXPECT_ERROR_CONTAINS(parse_i80_pairs(kPairsHeader + pair_row("10") + pair_row("9"), "p.csv"),
+                        "p.csv:3: column frame_id: 9 does not follow 10");
+  EXPECT_ERROR_CONTAINS(parse_i80_pairs(kPairsHeader + pair_row("10") + pair_row("10"), "p.csv"),
+                        "p.csv:3: column frame_id: 10 does not follow 10");
   EXPECT_ERROR_CONTAINS(parse_i80_pairs(kPairsHeader + pair_row("10") + pair_row("11", "3"), "p.csv"),
                         "p.csv:3: column vehicle_id: 3 differs from pair 1-2's follower 1");
   EXPECT_ERROR_CONTAINS(parse_i80_pairs(kPairsHeader + pair_row("1e3x"), "p.csv"),
