@@ -1,16 +1,26 @@
 /// @file data.cpp
-/// asvp.data: JSON snapshots, result JSON, parameters by name, CommonRoad, built-in examples.
-/// Every C++ Expected error becomes asvp.data.DataError (a ValueError) with the C++ message.
+/// asvp.data: JSON snapshots, result JSON, parameters by name, built-in examples, named methods,
+/// and the recorded-data readers (CommonRoad, NGSIM, highD, CitySim, the I-80 car-following
+/// pairs). Every C++ Expected error becomes asvp.data.DataError (a ValueError) with the C++
+/// message.
 
 #include "common.hpp"
 
 #ifdef ASVP_PY_WITH_DATA
 
+#include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
+#include <vector>
 
+#include "asvp/data/citysim.hpp"
 #include "asvp/data/commonroad.hpp"
 #include "asvp/data/examples.hpp"
+#include "asvp/data/highd.hpp"
+#include "asvp/data/i80_pairs.hpp"
+#include "asvp/data/methods.hpp"
+#include "asvp/data/ngsim.hpp"
 #include "asvp/data/params_io.hpp"
 #include "asvp/data/result_json.hpp"
 #include "asvp/data/snapshot.hpp"
@@ -39,6 +49,66 @@ T unwrap(Expected<T>&& e) {
 /// str, bytes or os.PathLike -> path string.
 std::string path_of(py::handle path) {
   return py::str(py::module_::import("os").attr("fsdecode")(path));
+}
+
+/// The states of a recorded vehicle column by column.
+py::dict recorded_arrays(const RecordedVehicle& v) {
+  const auto n = static_cast<py::ssize_t>(v.states.size());
+  py::array_t<int> step(n);
+  py::array_t<double> x(n), y(n), orientation(n), velocity(n), acceleration(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const RecordedState& s = v.states[static_cast<std::size_t>(i)];
+    step.mutable_at(i) = s.step;
+    x.mutable_at(i) = s.x;
+    y.mutable_at(i) = s.y;
+    orientation.mutable_at(i) = s.orientation;
+    velocity.mutable_at(i) = s.velocity;
+    acceleration.mutable_at(i) = s.acceleration.value_or(std::numeric_limits<double>::quiet_NaN());
+  }
+  py::dict out;
+  out["step"] = step;
+  out["x"] = x;
+  out["y"] = y;
+  out["orientation"] = orientation;
+  out["velocity"] = velocity;
+  out["acceleration"] = acceleration;
+  return out;
+}
+
+/// The samples of a car-following pair column by column.
+py::dict pair_arrays(const CarFollowingPair& p) {
+  const auto n = static_cast<py::ssize_t>(p.samples.size());
+  py::array_t<int> frame(n), lane(n);
+  py::array_t<double> time(n), fx(n), fy(n), fv(n), fa(n), sh(n), th(n), ly(n), lv(n), la(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const CarFollowingSample& s = p.samples[static_cast<std::size_t>(i)];
+    frame.mutable_at(i) = s.frame;
+    lane.mutable_at(i) = s.lane;
+    time.mutable_at(i) = s.time;
+    fx.mutable_at(i) = s.follower_x;
+    fy.mutable_at(i) = s.follower_y;
+    fv.mutable_at(i) = s.follower_speed;
+    fa.mutable_at(i) = s.follower_accel;
+    sh.mutable_at(i) = s.space_headway;
+    th.mutable_at(i) = s.time_headway;
+    ly.mutable_at(i) = s.leader_y;
+    lv.mutable_at(i) = s.leader_speed;
+    la.mutable_at(i) = s.leader_accel;
+  }
+  py::dict out;
+  out["time"] = time;
+  out["frame"] = frame;
+  out["follower_x"] = fx;
+  out["follower_y"] = fy;
+  out["follower_speed"] = fv;
+  out["follower_accel"] = fa;
+  out["lane"] = lane;
+  out["space_headway"] = sh;
+  out["time_headway"] = th;
+  out["leader_y"] = ly;
+  out["leader_speed"] = lv;
+  out["leader_accel"] = la;
+  return out;
 }
 
 void bind_snapshot(py::module_& m) {
@@ -159,6 +229,9 @@ void bind_commonroad(py::module_& m) {
             return py::cast(s, py::return_value_policy::reference_internal, self);
           },
           py::arg("step"), "The state at `step`, or None when the vehicle is not recorded then.")
+      .def("as_arrays", &recorded_arrays,
+           "The recorded states as a dict of numpy arrays, one entry per state: step (int), x, y [m], "
+           "orientation [rad], velocity [m/s], acceleration [m/s^2] (float64; NaN where the file has none).")
       .done(false, false)
       .def("__repr__", [](const RecordedVehicle& v) {
         return "RecordedVehicle(id=" + std::to_string(v.id) + ", type=" + std::string(py::repr(py::str(v.type))) +
@@ -236,6 +309,148 @@ void bind_commonroad(py::module_& m) {
       doc::data__snapshot_at);
 }
 
+void bind_recorded_readers(py::module_& m) {
+  Struct<NgsimOptions>(m, "NgsimOptions", doc::data__NgsimOptions)
+      .ASVP_RW(NgsimOptions, lane_width)
+      .ASVP_RW(NgsimOptions, heading_window)
+      .ASVP_RW(NgsimOptions, location)
+      .ASVP_RW(NgsimOptions, lane_ids)
+      .ASVP_RW(NgsimOptions, first_frame)
+      .ASVP_RW(NgsimOptions, last_frame)
+      .done(true);
+  m.def(
+      "parse_ngsim",
+      [](const std::string& text, const std::string& origin, const NgsimOptions& options) {
+        return unwrap(parse_ngsim(text, origin, options));
+      },
+      py::arg("text"), py::arg("origin") = "ngsim", py::arg("options") = NgsimOptions(), doc::data__parse_ngsim);
+  m.def(
+      "load_ngsim",
+      [](py::handle path, const NgsimOptions& options) { return unwrap(load_ngsim(path_of(path), options)); },
+      py::arg("path"), py::arg("options") = NgsimOptions(), doc::data__load_ngsim);
+
+  Struct<HighdOptions>(m, "HighdOptions", doc::data__HighdOptions)
+      .ASVP_RW(HighdOptions, min_heading_speed)
+      .ASVP_RW(HighdOptions, margin)
+      .done(true);
+  m.def(
+      "parse_highd",
+      [](const std::string& tracks, const std::string& recording_meta, const std::string& tracks_meta,
+         const std::string& origin, const HighdOptions& options) {
+        return unwrap(parse_highd(tracks, recording_meta, tracks_meta, origin, options));
+      },
+      py::arg("tracks"), py::arg("recording_meta"), py::arg("tracks_meta"), py::arg("origin") = "highd",
+      py::arg("options") = HighdOptions(), doc::data__parse_highd);
+  m.def(
+      "load_highd",
+      [](py::handle tracks_path, const HighdOptions& options) {
+        return unwrap(load_highd(path_of(tracks_path), options));
+      },
+      py::arg("tracks_path"), py::arg("options") = HighdOptions(), doc::data__load_highd);
+
+  Struct<CitySimOptions>(m, "CitySimOptions", doc::data__CitySimOptions)
+      .ASVP_RW(CitySimOptions, fps)
+      .ASVP_RW(CitySimOptions, flip_y)
+      .ASVP_RW(CitySimOptions, lane_width)
+      .ASVP_RW(CitySimOptions, accel_window)
+      .ASVP_RW(CitySimOptions, margin)
+      .done(true);
+  m.def(
+      "parse_citysim",
+      [](const std::string& text, const std::string& origin, const CitySimOptions& options) {
+        return unwrap(parse_citysim(text, origin, options));
+      },
+      py::arg("text"), py::arg("origin") = "citysim", py::arg("options") = CitySimOptions(),
+      doc::data__parse_citysim);
+  m.def(
+      "load_citysim",
+      [](py::handle path, const CitySimOptions& options) { return unwrap(load_citysim(path_of(path), options)); },
+      py::arg("path"), py::arg("options") = CitySimOptions(), doc::data__load_citysim);
+}
+
+void bind_i80_pairs(py::module_& m) {
+  Struct<CarFollowingSample>(m, "CarFollowingSample", doc::data__CarFollowingSample)
+      .ASVP_RO(CarFollowingSample, time)
+      .ASVP_RO(CarFollowingSample, frame)
+      .ASVP_RO(CarFollowingSample, follower_x)
+      .ASVP_RO(CarFollowingSample, follower_y)
+      .ASVP_RO(CarFollowingSample, follower_speed)
+      .ASVP_RO(CarFollowingSample, follower_accel)
+      .ASVP_RO(CarFollowingSample, lane)
+      .ASVP_RO(CarFollowingSample, space_headway)
+      .ASVP_RO(CarFollowingSample, time_headway)
+      .ASVP_RO(CarFollowingSample, leader_y)
+      .ASVP_RO(CarFollowingSample, leader_speed)
+      .ASVP_RO(CarFollowingSample, leader_accel)
+      .done(false);
+  Struct<CarFollowingPair>(m, "CarFollowingPair", doc::data__CarFollowingPair)
+      .ASVP_RO(CarFollowingPair, pair_id)
+      .ASVP_RO(CarFollowingPair, base_id)
+      .ASVP_RO(CarFollowingPair, segment)
+      .ASVP_RO(CarFollowingPair, follower_id)
+      .ASVP_RO(CarFollowingPair, leader_id)
+      .ASVP_RO(CarFollowingPair, duration)
+      .ASVP_RO(CarFollowingPair, follower_length)
+      .ASVP_RO(CarFollowingPair, follower_width)
+      .ASVP_RO(CarFollowingPair, leader_length)
+      .ASVP_RO(CarFollowingPair, leader_width)
+      .ASVP_RO(CarFollowingPair, follower_class)
+      .ASVP_RO(CarFollowingPair, leader_class)
+      .ASVP_RO(CarFollowingPair, samples)
+      .def("as_arrays", &pair_arrays,
+           "The samples as a dict of numpy arrays (one entry per sample, named like the CarFollowingSample "
+           "fields; frame and lane int, the rest float64), in the units of the fields.")
+      .done(false, false)
+      .def("__repr__", [](const CarFollowingPair& p) {
+        return "CarFollowingPair(pair_id=" + std::string(py::repr(py::str(p.pair_id))) +
+               ", follower_id=" + std::to_string(p.follower_id) + ", leader_id=" + std::to_string(p.leader_id) +
+               ", samples=" + std::to_string(p.samples.size()) + ")";
+      });
+  m.def(
+      "parse_i80_pairs",
+      [](const std::string& csv, const std::string& origin) { return unwrap(parse_i80_pairs(csv, origin)); },
+      py::arg("csv"), py::arg("origin") = "csv", doc::data__parse_i80_pairs);
+  m.def(
+      "load_i80_pairs", [](py::handle path) { return unwrap(load_i80_pairs(path_of(path))); }, py::arg("path"),
+      doc::data__load_i80_pairs);
+  m.def(
+      "pair_scene",
+      [](const CarFollowingPair& pair, double lane_width) {
+        if (!std::isfinite(lane_width) || !(lane_width > 0.0))
+          throw py::value_error("pair_scene: lane_width must be a positive number");
+        return pair_scene(pair, lane_width);
+      },
+      py::arg("pair"), py::arg("lane_width") = 3.7, doc::data__pair_scene);
+}
+
+void bind_methods(py::module_& m) {
+  Struct<Method>(m, "Method", doc::data__Method)
+      .ASVP_RO(Method, name)
+      .ASVP_RO(Method, description)
+      .ASVP_RO(Method, source)
+      .ASVP_RO(Method, overrides)
+      .ASVP_RO(Method, params)
+      .done(false, false)
+      .def("__repr__", [](const Method& x) {
+        return "Method(name=" + std::string(py::repr(py::str(x.name))) + ", source=" +
+               std::string(py::repr(py::str(x.source))) + ", overrides=" + std::string(py::repr(py::str(x.overrides))) +
+               ")";
+      });
+  m.def("builtin_methods", [] { return copy_tuple(builtin_methods()); }, doc::data__builtin_methods);
+  m.def(
+      "parse_method",
+      [](const std::string& json_text, const std::string& source) { return unwrap(parse_method(json_text, source)); },
+      py::arg("json_text"), py::arg("source") = "text", doc::data__parse_method);
+  m.def(
+      "find_method", [](const std::string& name_or_path) { return unwrap(find_method(name_or_path)); },
+      py::arg("name_or_path"), doc::data__find_method);
+  m.def(
+      "find_methods", [](const std::string& list) { return unwrap(find_methods(list)); }, py::arg("list"),
+      doc::data__find_methods);
+  m.def("differences_from_default", &differences_from_default, py::arg("params"),
+        doc::data__differences_from_default);
+}
+
 #undef ASVP_RW
 #undef ASVP_RO
 
@@ -254,6 +469,9 @@ void bind_data(py::module_& parent) {
   bind_snapshot(m);
   bind_params_io(m);
   bind_commonroad(m);
+  bind_recorded_readers(m);
+  bind_i80_pairs(m);
+  bind_methods(m);
 }
 
 }  // namespace asvp_py

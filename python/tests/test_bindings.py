@@ -361,3 +361,23 @@ def test_voxels_and_graph():
     assert chosen.sequence is not None and len(chosen.corridor.segments) == chosen.layers_used
     assert result.timing.total_us > 0.0
     assert result.scene.lanes[int(asvp.LaneTag.CURRENT)].exists
+
+
+def bound_classes():
+    for module in (asvp, asvp.data, asvp.sim, asvp.eval):
+        for name, value in sorted(vars(module).items()):
+            if isinstance(value, type) and not name.startswith("_") and value.__module__.startswith("asvp"):
+                yield module.__name__ + "." + name, value
+
+
+def test_every_bound_class_and_field_has_a_docstring():
+    """The docstrings come from the header comments: a class or field whose header comment went
+    missing (or moved to another declaration) shows up here with an empty docstring."""
+    missing = []
+    for qualified, cls in bound_classes():
+        if not (cls.__doc__ or "").strip():
+            missing.append(qualified)
+        for field in getattr(cls, "_fields", ()):
+            if not (getattr(cls, field).__doc__ or "").strip():
+                missing.append(qualified + "." + field)
+    assert not missing, "no docstring (add a /// comment in the C++ header): " + ", ".join(missing)
