@@ -359,7 +359,11 @@ def test_voxels_and_graph():
     chosen = result.candidate(result.behavior)
     assert chosen.failure == asvp.CandidateFailure.NONE
     assert chosen.sequence is not None and len(chosen.corridor.segments) == chosen.layers_used
-    assert result.timing.total_us > 0.0
+    # Timings are measured, never asserted: only that every stage is reported.
+    timing = asvp.to_dict(result.timing)
+    assert set(timing) == {"input_us", "voxels_us", "graph_us", "qp_build_us", "qp_solve_us", "verification_us",
+                           "total_us"}
+    assert all(math.isfinite(v) and v >= 0.0 for v in timing.values())
     assert result.scene.lanes[int(asvp.LaneTag.CURRENT)].exists
 
 
