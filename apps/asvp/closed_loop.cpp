@@ -184,8 +184,8 @@ Runner register_closed_loop(CLI::App& app) {
   sub->add_option("--sim-hz", o->sim_hz, "Simulation rate [Hz]")->capture_default_str();
   sub->add_option("--plan-hz", o->plan_hz, "Planning rate [Hz] (sim-hz / plan-hz an integer)")
       ->capture_default_str();
-  sub->add_option("--method", o->method, "Planner method")
-      ->check(CLI::IsMember(eval::method_names()))
+  sub->add_option("--method", o->method,
+                  "Planner method: a built-in name (see `asvp methods`) or a preset JSON file")
       ->capture_default_str();
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--no-episode-log", o->no_episode_log, "Do not write episode_seed<N>.jsonl");

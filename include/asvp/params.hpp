@@ -44,6 +44,13 @@ struct ParamError {
 
 /// All quantities of the planner. Defaults are the values of method-notes section 1.
 /// SI units throughout; s is longitudinal, d lateral (positive to the left).
+/// Longest planning horizon validate() accepts [s]: the voxels, the QP and the verification
+/// grow with it, and nothing in highway planning looks further ahead.
+inline constexpr double kMaxHorizon = 60.0;
+/// Finest verification step validate() accepts [s]; first_collision_time() raises finer steps
+/// to it (a finer sampling only multiplies the work: vehicles move < 0.1 m per millisecond).
+inline constexpr double kMinVerificationDt = 1e-3;
+
 struct PlannerParams {
   // --- time layers
   /// Time knots tau_0 = 0 < tau_1 < ... < tau_n = horizon [s]; n layers of non-decreasing length.
@@ -79,7 +86,11 @@ struct PlannerParams {
   double w_lon_acc = 1.0;  ///< w4: integral of squared longitudinal acceleration [weight on m^2/s^3].
   double hessian_regularizer = 1e-6; ///< Added to the Hessian diagonal [-].
   ObjectiveMode objective = ObjectiveMode::kFull; ///< Comp. III / IV switch.
-  LateralTarget lateral_target = LateralTarget::kVoxelLane; ///< Rule for alpha_d.
+  /// Rule for alpha_d. Default kFinalLane, chosen by measurement (method-notes 5 leaves it to
+  /// us): with kVoxelLane the segments before the switch pull the ego back to its lane centre,
+  /// each cycle re-plans the crossing as late, and in closed loop no lane change completes
+  /// (docs/results.md).
+  LateralTarget lateral_target = LateralTarget::kFinalLane;
   FrontAgentMode front_agent = FrontAgentMode::kSoftTarget; ///< Soft targets (ASVP) or hard bound (STV).
 
   // --- voxel graph
@@ -111,7 +122,7 @@ struct PlannerParams {
   // --- numerics
   QpBackend qp_backend = QpBackend::kActiveSet; ///< Which solver solves the axis QPs.
   double verification_tolerance = 1e-6; ///< Allowed constraint violation in verification [SI].
-  double verification_dt = 0.05;        ///< Sampling step of the collision and curvature check [s].
+  double verification_dt = 0.05;        ///< Sampling step of the collision and curvature check [s], in [kMinVerificationDt, 1].
 
   /// The time knots actually used: time_knots, or their uniform version when uniform_layers.
   [[nodiscard]] std::vector<double> effective_knots() const;

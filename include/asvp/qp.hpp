@@ -63,6 +63,13 @@ public:
   /// Solves the problem. Never throws; a solution reported kSolved has been checked against
   /// the constraints with `feasibility_tolerance`.
   [[nodiscard]] virtual QpSolution solve(const QpProblem& problem) = 0;
+  /// The same solve into `out` (same status, x, objective, iterations, bit for bit), reusing
+  /// the storage of out.x: no allocation once out.x has had the problem's size. Returns
+  /// out.status.
+  virtual QpStatus solve_into(const QpProblem& problem, QpSolution& out) {
+    out = solve(problem);
+    return out.status;
+  }
   /// "active-set" or "clp".
   [[nodiscard]] virtual const char* name() const = 0;
 

@@ -37,4 +37,16 @@ namespace asvp {
 [[nodiscard]] Interval lateral_reach(double d0, double d0_dot, double d0_ddot, double t,
                                      double a_max, double j_max, double v_max);
 
+/// The farthest the ego is carried in the + direction during [t0, t1] by the motion that
+/// pushes towards - as hard as the limits allow: jerk -j_max until the acceleration is -a_max,
+/// easing off in time to meet the speed -cap with zero acceleration (the pointwise lowest
+/// position of every motion within the limits). Relative to the initial position [m]; at
+/// least the displacement at t0 (0 when the push starts at once and w0 <= 0).
+/// Unlike reach_displacement this honours the jerk limit all the way: a lateral speed towards
+/// a lane edge is only stopped after a jerk ramp, which is what the QP's control-point bounds
+/// can do. Evaluated on a 5 ms grid plus t0 and t1 (error below 1e-4 m at these limits).
+/// @pre 0 <= t0 <= t1, a_max > 0, j_max > 0, cap > 0.
+[[nodiscard]] double forced_excursion(double w0, double a0, double t0, double t1, double a_max,
+                                      double j_max, double cap);
+
 }  // namespace asvp

@@ -23,6 +23,12 @@ struct Lane {
 };
 
 /// A set of lanes. Lane indices (positions in `lanes`) are what inputs and results refer to.
+/// Largest |x| or |y| of a centre point Road::validate() accepts [m]: beyond, squared
+/// distances lose the centimetre (a local map frame is expected, not ECEF coordinates).
+inline constexpr double kMaxRoadCoordinate = 1e7;
+/// Sharpest turn between consecutive centre-line segments Road::validate() accepts [rad].
+inline constexpr double kMaxLaneTurn = 2.0943951023931953;  // 120 degrees
+
 struct Road {
   std::vector<Lane> lanes; ///< All lanes; neighbours refer to indices in this vector.
 
@@ -33,8 +39,11 @@ struct Road {
                                      double x_end = 5000.0);
 
   /// First problem found (lane index and what is wrong), or nullopt when usable: at least one
-  /// lane; every lane with >= 2 finite points, no zero-length segment, positive finite widths,
-  /// neighbour indices in range and mutual.
+  /// lane; every lane with >= 2 finite points within kMaxRoadCoordinate of the origin, no
+  /// zero-length segment, no turn of more than kMaxLaneTurn at a point (a lane folding back
+  /// has no usable Frenet frame), no crossing of two of its own segments, positive finite
+  /// widths, neighbour indices in range and mutual.
+  /// Cost: O(n log n) per lane of n points for a lane that advances along x or y.
   [[nodiscard]] std::optional<std::string> validate() const;
 };
 

@@ -13,6 +13,9 @@ namespace asvp {
 /// The ego vehicle at the planning instant. Either the Cartesian state is used, or, when
 /// `frenet` is set, that Frenet state on the reference line of lane `lane` (then the Cartesian
 /// fields are ignored).
+/// @warning Values beyond physical sense are rejected as Status::kInvalidEgo with the field
+///          named: |x|, |y|, |s| > 1e7 m, |speed|, |s_dot|, |d_dot| > 150 m/s, |accel|,
+///          |s_ddot|, |d_ddot| > 100 m/s^2, |curvature| > 10 1/m, |d| > 1000 m, |heading| > 1e6 rad.
 struct EgoState {
   CartesianState cartesian;            ///< Pose, speed, acceleration, curvature of the centre.
   std::optional<FrenetState> frenet;   ///< Alternative: state in the frame of lane `lane`.
@@ -23,6 +26,8 @@ struct EgoState {
 };
 
 /// Another road user. Its reference point is the footprint's centre.
+/// @warning Rejected as Status::kInvalidAgent (the emergency trajectory is returned) when
+///          |x|, |y| > 1e7 m, speed > 150 m/s, length or width > 100 m, |heading| > 1e6 rad.
 struct Agent {
   int id = 0;            ///< Caller's identifier, echoed in diagnostics; ids must be unique.
   double x = 0.0;        ///< [m]

@@ -33,6 +33,8 @@ struct VerificationReport {
 /// The first time at which the ego footprint along the trajectory overlaps an agent's
 /// predicted footprint (Frenet boxes), sampled every dt up to the trajectory's end; negative
 /// when there is none. `agent` receives the index in scene.agents.
+/// @warning dt below kMinVerificationDt is raised to it (a finer step would only add samples,
+///          and a step of 1e-10 s would overflow the sample count).
 [[nodiscard]] double first_collision_time(const Trajectory& trajectory, const Scene& scene,
                                           double dt, int* agent = nullptr);
 

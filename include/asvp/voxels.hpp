@@ -70,8 +70,11 @@ struct FreeRange {
                                                  std::vector<Occupancy> occupancies);
 
 /// The lateral bounds of a C voxel of layer [lt, ut]: the lane corridor (the C band shrunk by
-/// half the ego width), or, where that is not reachable from (d0, d0_dot) at lt or at ut, the
-/// reachable band; layer 0 always takes the reachable band (method-notes 2).
+/// half the ego width), stretched to every position the ego cannot avoid during the layer
+/// under the jerk-limited lateral motion (forced_excursion at 70 % of the limits); layer 0
+/// takes the reachable band (method-notes 2). Our refinement of the paper's rule ("the
+/// reachable band where the corridor is unreachable at lt or ut"), whose reach ignores the
+/// jerk ramp: see docs/pipeline.md.
 [[nodiscard]] Interval current_lane_bounds(const Scene& scene, int layer, double lt, double ut,
                                            const PlannerParams& params);
 

@@ -66,6 +66,30 @@ void revise_switch(Corridor& corridor, const VoxelSet& voxels, const VoxelSequen
   b.d = d;
 }
 
+// Our addition (docs/pipeline.md): the crossing may begin before the switch layer, in every
+// earlier C segment (back to layer 1) alongside which the target lane is free over the
+// segment's whole s range and time layer. Without it the d QP must hold the ego in its
+// corridor up to the switch layer, which the lane-change edge test puts >= 1.5 s ahead; in
+// closed loop the ego then waits at the corridor edge cycle after cycle and the change never
+// completes. The segment's s range is unchanged, so the longitudinal plan is the same.
+void open_crossing_early(Corridor& corridor, const VoxelSet& voxels, const VoxelSequence& sequence) {
+  const int k = sequence.switch_layer;
+  const Voxel& after = voxels.layers[k + 1].voxels[sequence.voxels[k + 1]];
+  for (int j = k - 1; j >= 1; --j) {
+    CorridorSegment& seg = corridor.segments[j];
+    bool free_alongside = false;
+    for (const Voxel& target : voxels.layers[j].voxels) {
+      if (target.lane != after.lane) continue;
+      if (target.s.lo <= seg.s.lo && seg.s.hi <= target.s.hi) {
+        free_alongside = true;
+        break;
+      }
+    }
+    if (!free_alongside) break;
+    seg.d = seg.d.hull(after.d);
+  }
+}
+
 }  // namespace
 
 Corridor build_corridor(const VoxelSet& voxels, const VoxelSequence& sequence, const Scene& scene,
@@ -89,6 +113,7 @@ Corridor build_corridor(const VoxelSet& voxels, const VoxelSequence& sequence, c
   if (sequence.switch_layer >= 0 &&
       sequence.switch_layer + 1 < static_cast<int>(sequence.voxels.size())) {
     revise_switch(corridor, voxels, sequence);
+    if (params.lateral_reachability) open_crossing_early(corridor, voxels, sequence);
   }
 
   const double v0 = scene.ego.s_dot;

@@ -14,17 +14,22 @@
 #include <stdexcept>
 #include <thread>
 
+#include "asvp/data/methods.hpp"
+
 namespace asvp::eval {
 
 // ------------------------------------------------------------------ methods
 
-std::vector<std::string> method_names() { return {"asvp"}; }
+std::vector<std::string> method_names() {
+  std::vector<std::string> names;
+  for (const data::Method& m : data::builtin_methods()) names.push_back(m.name);
+  return names;
+}
 
 std::optional<PlannerParams> method_params(std::string_view name) {
-  if (name == "asvp") {
-    return PlannerParams{};
-  }
-  return std::nullopt;
+  auto method = data::find_method(name);
+  if (!method) return std::nullopt;
+  return method->params;
 }
 
 const char* to_string(Tracking tracking) {

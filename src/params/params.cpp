@@ -39,7 +39,7 @@ std::string describe_value(double v) {
 }  // namespace
 
 std::optional<ParamError> PlannerParams::validate() const {
-  auto bad = [](const char* field, double value, const char* rule) {
+  auto bad = [](const char* field, double value, const std::string& rule) {
     return ParamError{field, std::string(field) + " = " + describe_value(value) + ": " + rule};
   };
   struct Check {
@@ -110,7 +110,14 @@ std::optional<ParamError> PlannerParams::validate() const {
   if (min_layers < 1) {
     return ParamError{"min_layers", "min_layers = " + std::to_string(min_layers) + ": must be >= 1"};
   }
+  if (time_knots.back() > kMaxHorizon) {
+    return ParamError{"time_knots", "time_knots ends at " + describe_value(time_knots.back()) +
+                                        " s: the horizon must be <= " + describe_value(kMaxHorizon) + " s"};
+  }
   if (verification_dt > 1.0) return bad("verification_dt", verification_dt, "must be <= 1 s");
+  if (verification_dt < kMinVerificationDt) {
+    return bad("verification_dt", verification_dt, "must be >= " + describe_value(kMinVerificationDt) + " s");
+  }
   return std::nullopt;
 }
 

@@ -5,8 +5,9 @@
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <set>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "asvp/emergency.hpp"
 #include "asvp/geometry.hpp"
@@ -26,6 +27,15 @@ double micros_since(Clock::time_point start) {
 }
 
 bool finite(double v) { return std::isfinite(v); }
+
+// Magnitudes beyond which an input is taken as corrupt rather than planned: far past anything
+// a road vehicle does, and small enough that squares and products stay exact to the centimetre.
+constexpr double kMaxPosition = kMaxRoadCoordinate;  // [m]
+constexpr double kMaxSpeed = 150.0;                  // [m/s]
+constexpr double kMaxAcceleration = 100.0;           // [m/s^2]
+constexpr double kMaxCurvature = 10.0;               // [1/m]
+constexpr double kMaxLateralOffset = 1000.0;         // [m]
+constexpr double kMaxFootprint = 100.0;              // [m]
 
 std::string number(double v) {
   std::ostringstream out;
@@ -80,6 +90,12 @@ SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) 
         return fail(Status::kInvalidEgo, std::string("ego.frenet.") + names[k] + " = " +
                                              number(values[k]) + ": must be finite");
       }
+      const double limit[6] = {kMaxPosition, kMaxSpeed, kMaxAcceleration, kMaxLateralOffset, kMaxSpeed,
+                               kMaxAcceleration};
+      if (std::abs(values[k]) > limit[k]) {
+        return fail(Status::kInvalidEgo, std::string("ego.frenet.") + names[k] + " = " + number(values[k]) +
+                                             ": |value| must be <= " + number(limit[k]));
+      }
     }
     if (ego_lane < 0) {
       return fail(Status::kInvalidEgo, "ego.lane must be given with a Frenet ego state");
@@ -93,6 +109,11 @@ SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) 
       if (!finite(values[k])) {
         return fail(Status::kInvalidEgo, std::string("ego.") + names[k] + " = " +
                                              number(values[k]) + ": must be finite");
+      }
+      const double limit[6] = {kMaxPosition, kMaxPosition, 1e6, kMaxSpeed, kMaxAcceleration, kMaxCurvature};
+      if (std::abs(values[k]) > limit[k]) {
+        return fail(Status::kInvalidEgo, std::string("ego.") + names[k] + " = " + number(values[k]) +
+                                             ": |value| must be <= " + number(limit[k]));
       }
     }
     if (ego_lane < 0) {
@@ -156,31 +177,49 @@ SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) 
   }
 
   // --- agents
-  std::set<int> ids;
+  // Whether an earlier agent has the same id, for every agent (one sort instead of a set
+  // node per agent); the checks below still run in input order.
+  std::vector<std::pair<int, std::size_t>> by_id;
+  by_id.reserve(input.agents.size());
+  for (std::size_t i = 0; i < input.agents.size(); ++i) by_id.emplace_back(input.agents[i].id, i);
+  std::sort(by_id.begin(), by_id.end());
+  std::vector<char> repeats(input.agents.size(), 0);
+  for (std::size_t k = 1; k < by_id.size(); ++k) {
+    if (by_id[k].first == by_id[k - 1].first) repeats[by_id[k].second] = 1;
+  }
+  scene.agents.reserve(input.agents.size());
   const OrientedBox ego_box{ego_pose.x, ego_pose.y, ego_pose.heading, params.ego_length,
                             params.ego_width};
   for (std::size_t i = 0; i < input.agents.size(); ++i) {
     const Agent& a = input.agents[i];
-    const std::string name = "agents[" + std::to_string(i) + "] (id " + std::to_string(a.id) + ")";
+    // Only for the message of a failed check.
+    const auto agent_name = [&] {
+      return "agents[" + std::to_string(i) + "] (id " + std::to_string(a.id) + ")";
+    };
     const double values[6] = {a.x, a.y, a.heading, a.speed, a.length, a.width};
     const char* names[6] = {"x", "y", "heading", "speed", "length", "width"};
     for (int k = 0; k < 6; ++k) {
       if (!finite(values[k])) {
-        return fail(Status::kInvalidAgent, name + "." + names[k] + " = " + number(values[k]) +
-                                               ": must be finite");
+        return fail(Status::kInvalidAgent, agent_name() + "." + names[k] + " = " +
+                                               number(values[k]) + ": must be finite");
+      }
+      const double limit[6] = {kMaxPosition, kMaxPosition, 1e6, kMaxSpeed, kMaxFootprint, kMaxFootprint};
+      if (std::abs(values[k]) > limit[k]) {
+        return fail(Status::kInvalidAgent, agent_name() + "." + names[k] + " = " + number(values[k]) +
+                                               ": |value| must be <= " + number(limit[k]));
       }
     }
-    if (!(a.length > 0.0)) return fail(Status::kInvalidAgent, name + ".length = " + number(a.length) + ": must be > 0");
-    if (!(a.width > 0.0)) return fail(Status::kInvalidAgent, name + ".width = " + number(a.width) + ": must be > 0");
-    if (a.speed < 0.0) return fail(Status::kInvalidAgent, name + ".speed = " + number(a.speed) + ": must be >= 0");
+    if (!(a.length > 0.0)) return fail(Status::kInvalidAgent, agent_name() + ".length = " + number(a.length) + ": must be > 0");
+    if (!(a.width > 0.0)) return fail(Status::kInvalidAgent, agent_name() + ".width = " + number(a.width) + ": must be > 0");
+    if (a.speed < 0.0) return fail(Status::kInvalidAgent, agent_name() + ".speed = " + number(a.speed) + ": must be >= 0");
     if (a.lane < -1 || a.lane >= lane_count) {
-      return fail(Status::kInvalidAgent, name + ".lane = " + std::to_string(a.lane) + ": no such lane");
+      return fail(Status::kInvalidAgent, agent_name() + ".lane = " + std::to_string(a.lane) + ": no such lane");
     }
-    if (!ids.insert(a.id).second) {
-      return fail(Status::kInvalidAgent, name + ".id repeats an earlier agent's id");
+    if (repeats[i] != 0) {
+      return fail(Status::kInvalidAgent, agent_name() + ".id repeats an earlier agent's id");
     }
     if (overlaps(ego_box, OrientedBox{a.x, a.y, a.heading, a.length, a.width})) {
-      return fail(Status::kInvalidAgent, name + " overlaps the ego at t = 0");
+      return fail(Status::kInvalidAgent, agent_name() + " overlaps the ego at t = 0");
     }
     const auto p = reference->project({a.x, a.y});
     if (!p) continue;
@@ -230,6 +269,7 @@ struct CandidateWorkspace {
   detail::AxisQpBuilder qp;              // the axis QPs (constant matrices kept)
   detail::VerificationWorkspace verification;
   std::vector<double> s_points, d_points;
+  QpSolution xs, xd;                     // solutions (storage of x reused by solve_into)
 };
 
 }  // namespace
@@ -316,11 +356,12 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
     cand.tail_removals = full_len - len;
 
     const auto t_solve = Clock::now();
-    const QpSolution xs = solver.solve(qs);
+    QpSolution& xs = ws.xs;
+    QpSolution& xd = ws.xd;
+    (void)solver.solve_into(qs, xs);
     ++cand.qps_solved;
-    QpSolution xd;
     if (xs.status == QpStatus::kSolved) {
-      xd = solver.solve(qd);
+      (void)solver.solve_into(qd, xd);
       ++cand.qps_solved;
     }
     timing.qp_solve_us += micros_since(t_solve);

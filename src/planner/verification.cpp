@@ -63,6 +63,7 @@ double first_collision_time(const Trajectory& trajectory, const Scene& scene, do
     near.push_back(static_cast<int>(a));
   }
   if (near.empty()) return -1.0;
+  dt = std::max(dt, kMinVerificationDt);
   const int steps = static_cast<int>(std::ceil(end / dt - 1e-9));
   for (int i = 0; i <= steps; ++i) {
     const double t = std::min(end, i * dt);
@@ -226,6 +227,7 @@ double first_collision_time_fast(const Trajectory& trajectory, const Scene& scen
     near.push_back(static_cast<int>(a));
   }
   if (near.empty()) return -1.0;
+  dt = std::max(dt, kMinVerificationDt);
   const int steps = static_cast<int>(std::ceil(end / dt - 1e-9));
   for (int i = 0; i <= steps; ++i) {
     const double t = std::min(end, i * dt);

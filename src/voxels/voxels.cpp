@@ -62,6 +62,11 @@ std::vector<FreeRange> free_ranges(const Interval& reach, std::vector<Occupancy>
   return ranges;
 }
 
+namespace {
+// Share of the lateral acceleration and jerk limits assumed for the forced excursion.
+constexpr double kForcedEffort = 0.7;
+}  // namespace
+
 Interval current_lane_bounds(const Scene& scene, int layer, double lt, double ut,
                              const PlannerParams& params) {
   const LaneBand& lane = scene.lanes[static_cast<int>(LaneTag::kCurrent)];
@@ -77,10 +82,21 @@ Interval current_lane_bounds(const Scene& scene, int layer, double lt, double ut
       lateral_reach(d0, e.d_dot, e.d_ddot, lt, params.a_d_max, params.j_d_max, params.v_d_max);
   const Interval at_ut =
       lateral_reach(d0, e.d_dot, e.d_ddot, ut, params.a_d_max, params.j_d_max, params.v_d_max);
-  const Interval band = at_lt.hull(at_ut);
-  if (layer == 0) return band;
-  if (!corridor.intersect(at_lt).empty() && !corridor.intersect(at_ut).empty()) return corridor;
-  return band;
+  if (layer == 0) return at_lt.hull(at_ut);
+  // The corridor, stretched as far as the ego is carried out of it whatever it does: a
+  // lateral speed towards the edge is stopped only after a jerk ramp. The paper's rule (the
+  // corridor where the reach meets it at lt and ut, else the whole reachable band) takes the
+  // reach without the jerk ramp: the corridor then counts as reachable where no trajectory of
+  // the QP gets into it, and the d QP is infeasible during every lane change that moves fast.
+  // The push is taken at kForcedEffort of the limits: the quintic's control-point bounds
+  // cannot follow the bang-bang jerk of the extreme motion.
+  const double a = kForcedEffort * params.a_d_max;
+  const double j = kForcedEffort * params.j_d_max;
+  const double up = forced_excursion(e.d_dot, e.d_ddot, lt, ut, a, j, params.v_d_max);
+  const double down = forced_excursion(-e.d_dot, -e.d_ddot, lt, ut, a, j, params.v_d_max);
+  // The lowest motion's highest point bounds from above, the highest motion's lowest point
+  // from below.
+  return {std::min(corridor.lo, d0 - down), std::max(corridor.hi, d0 + up)};
 }
 
 VoxelSet generate_voxels(const Scene& scene, const std::vector<double>& knots,

@@ -3,8 +3,8 @@
 // the limits. Every case asserts the specific status, that the message names the field and the
 // value, and whether a trajectory (the emergency one when the ego is valid) comes back.
 //
-// Tests whose name starts with KnownBug document defects found by this suite; they fail until
-// the library is fixed (docs/robustness.md lists each with the proposed fix).
+// The cases that once exposed defects (self-intersecting or folding lanes, huge coordinates and
+// ego values, a tiny verification step, a huge horizon) are kept as regression tests.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -215,7 +215,7 @@ TEST(HostileEgo, CartesianEgoOffTheRoadAndAskewIsPlannedFrom) {
 
 // A trajectory is absent only for the four documented statuses (result.hpp); a fallback is
 // always a trajectory. Finite but absurd ego values (1e300 m/s) break that today.
-TEST(KnownBugHostileEgo, HugeFiniteEgoValuesGiveAnEmergencyTrajectoryOrAnInputError) {
+TEST(HostileEgo, HugeFiniteEgoValuesGiveAnEmergencyTrajectoryOrAnInputError) {
   struct Case {
     const char* name;
     double speed, accel, curvature;
@@ -329,7 +329,7 @@ TEST(HostileRoad, ThinAndVeryDenseLanesStillPlan) {
 
 // A lane crossing itself makes the Frenet frame ambiguous (which branch is the ego on?).
 // Road::validate() accepts it today and the planner plans on it.
-TEST(KnownBugHostileRoad, SelfIntersectingLaneIsRejected) {
+TEST(HostileRoad, SelfIntersectingLaneIsRejected) {
   PlanningInput in = straight_input(3, 1, 15.0);
   // Along +x to x = 200, up, back to x = 100 and down across the first segment at (100, 3.5).
   in.road.lanes[1].centre = {{-500, kLaneWidth}, {200, kLaneWidth}, {200, 50}, {100, 50}, {100, -50}};
@@ -341,7 +341,7 @@ TEST(KnownBugHostileRoad, SelfIntersectingLaneIsRejected) {
 
 // A lane that turns back on itself (a 180 degree hairpin at one vertex): the ego 500 m before
 // the turn is given a lateral speed of -14 m/s although it drives straight along the lane.
-TEST(KnownBugHostileRoad, LaneFoldingBackIsRejected) {
+TEST(HostileRoad, LaneFoldingBackIsRejected) {
   PlanningInput in = straight_input(3, 1, 15.0);
   in.road.lanes[1].centre = {{-500, kLaneWidth}, {100, kLaneWidth}, {-500, kLaneWidth + 1e-3}};
   const PlanResult r = plan(in);
@@ -352,7 +352,7 @@ TEST(KnownBugHostileRoad, LaneFoldingBackIsRejected) {
 
 // Finite but huge coordinates overflow the squared segment lengths: the ego sitting exactly on
 // lane 1's centre line is silently planned on lane 0 (3.5 m away).
-TEST(KnownBugHostileRoad, HugeCoordinatesAreRejected) {
+TEST(HostileRoad, HugeCoordinatesAreRejected) {
   PlanningInput in = straight_input(3, 1, 15.0);
   in.road.lanes[1].centre = {{-1e300, kLaneWidth}, {1e300, kLaneWidth}};
   const PlanResult r = plan(in);
@@ -639,7 +639,7 @@ TEST(HostileParams, OutOfRangeEnumValuesFallBackToTheDefaults) {
 // verification_dt has no lower bound: below ~4e-10 s the sample count of the curvature and
 // collision checks (an int computed from horizon / dt) overflows, the loops do not run and the
 // checks are silently skipped; already at 1e-5 s one cycle takes tens of seconds.
-TEST(KnownBugHostileParams, TinyVerificationStepIsRejected) {
+TEST(HostileParams, TinyVerificationStepIsRejected) {
   PlannerParams p;
   p.verification_dt = 1e-10;
   const auto err = p.validate();
@@ -647,7 +647,7 @@ TEST(KnownBugHostileParams, TinyVerificationStepIsRejected) {
   EXPECT_EQ(err->field, "verification_dt");
 }
 
-TEST(KnownBugHostileParams, CollisionCheckWithATinyStepStillFindsTheCollision) {
+TEST(HostileParams, CollisionCheckWithATinyStepStillFindsTheCollision) {
   // The emergency stop from 15 m/s needs ~56 m; a stopped car 20 m ahead is hit.
   auto reference = std::make_shared<const ReferenceLine>(std::vector<Vec2>{{0.0, 0.0}, {1000.0, 0.0}});
   const PlannerParams params;
@@ -666,7 +666,7 @@ TEST(KnownBugHostileParams, CollisionCheckWithATinyStepStillFindsTheCollision) {
 
 // The horizon has no upper bound: time_knots {0, 1e6} is valid and one cycle runs for many
 // minutes (20 million verification samples per candidate).
-TEST(KnownBugHostileParams, HugeHorizonIsRejected) {
+TEST(HostileParams, HugeHorizonIsRejected) {
   PlannerParams p;
   p.time_knots = {0.0, 1e6};
   const auto err = p.validate();

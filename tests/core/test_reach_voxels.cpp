@@ -1,7 +1,9 @@
 // Hand-computed values of the reach, occupancy and free-range stages.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "asvp/reach.hpp"
 #include "asvp/voxels.hpp"
@@ -164,24 +166,78 @@ TEST(Voxels, LeaderSplitsTheReachAndBoundsTheVoxelBelow) {
   EXPECT_EQ(set.layers[0].voxels[0].front_agent, 0);
 }
 
-TEST(Voxels, ReachabilityDecidesTheCurrentLaneBand) {
+TEST(Voxels, ForcedExcursionStretchesTheCurrentLaneBand) {
   PlannerParams p;
   Scene scene = free_scene(15.0);
   scene.ego.d = 3.0;  // far outside the corridor [-0.8, 0.8], at rest laterally
-  // Reach at 0.4: 3 +- 0.16; at 0.9: 3 +- 0.81 -> corridor unreachable: the band.
+  // Layer [0.4, 0.9]: the lowest motion (jerk -1.4, 70 % of the limit) is highest at 0.4:
+  // 3 - 1.4 * 0.4^3 / 6; nothing forces the ego above the corridor's lower edge.
   const Interval b1 = current_lane_bounds(scene, 1, 0.4, 0.9, p);
-  EXPECT_NEAR(b1.lo, 3.0 - 0.81, 1e-12);
-  EXPECT_NEAR(b1.hi, 3.0 + 0.81, 1e-12);
-  // Layer [2.2, 3.0]: reach at 2.2 is 3 - (1 + 2 * 1.2) = -0.4: corridor reachable.
+  EXPECT_NEAR(b1.lo, -0.8, 1e-12);
+  EXPECT_NEAR(b1.hi, 3.0 - 1.4 * 0.064 / 6.0, 1e-6);
+  // Layer [2.2, 3.0]: jerk -1.4 to a = -1.4 at t = 1 (v = -0.7), hold to t = 1 + 0.6 / 1.4
+  // (v = -1.3), ease off towards v = -2: at 2.2 the lowest motion is 1.97421 below d0
+  // (hand-integrated), still above the corridor: the bound is stretched to it.
   const Interval b4 = current_lane_bounds(scene, 4, 2.2, 3.0, p);
   EXPECT_NEAR(b4.lo, -0.8, 1e-12);
-  EXPECT_NEAR(b4.hi, 0.8, 1e-12);
+  EXPECT_NEAR(b4.hi, 3.0 - 1.974215, 1e-4);
+  // Layer 0 holds the reachable band, so the initial state lies in the root voxel.
+  const Interval b0 = current_lane_bounds(scene, 0, 0.0, 0.4, p);
+  EXPECT_TRUE(b0.contains(3.0));
+  // In the lane and at rest laterally nothing is forced: the corridor.
+  scene.ego.d = 0.2;
+  const Interval in_lane = current_lane_bounds(scene, 3, 1.5, 2.2, p);
+  EXPECT_NEAR(in_lane.lo, -0.8, 1e-12);
+  EXPECT_NEAR(in_lane.hi, 0.8, 1e-12);
+  // Moving at 0.8 m/s towards the upper edge from 0.5: jerk -1.4 for 1 s (v = 0.1, 0.8 - 1.4 / 6
+  // covered), then braking at 1.4 m/s^2 to rest (0.1^2 / 2.8 more).
+  scene.ego.d = 0.5;
+  scene.ego.d_dot = 0.8;
+  const double peak = 0.5 + 0.8 - 1.4 / 6.0 + 0.01 / 2.8;
+  EXPECT_NEAR(current_lane_bounds(scene, 2, 0.9, 1.5, p).hi, peak, 1e-6);
   // STV: no lateral reachability, corridor extended to hold d0 in layer 0 only.
+  scene.ego.d = 3.0;
+  scene.ego.d_dot = 0.0;
   p.lateral_reachability = false;
   const Interval s0 = current_lane_bounds(scene, 0, 0.0, 0.4, p);
   EXPECT_NEAR(s0.lo, -0.8, 1e-12);
   EXPECT_NEAR(s0.hi, 3.0, 1e-12);
   EXPECT_NEAR(current_lane_bounds(scene, 1, 0.4, 0.9, p).hi, 0.8, 1e-12);
+}
+
+// Every motion within the limits stays above the lowest one, so its highest point over a
+// window is at least forced_excursion's. Random piecewise-constant jerks, clipped to the
+// acceleration and speed limits, integrated finely.
+TEST(Reach, ForcedExcursionIsBelowEveryAdmissibleMotion) {
+  std::mt19937_64 rng(20261213);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double a_max = 2.0, j_max = 2.0, cap = 2.0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double w0 = -1.9 + 3.8 * unit(rng);
+    const double a0 = -1.9 + 3.8 * unit(rng);
+    // Only initial states from which the speed cap can still be kept.
+    if (std::abs(w0 + a0 * std::abs(a0) / (2.0 * j_max)) > cap) continue;
+    const double t0 = 2.0 * unit(rng);
+    const double t1 = t0 + 0.2 + 1.5 * unit(rng);
+    const double bound = forced_excursion(w0, a0, t0, t1, a_max, j_max, cap);
+    for (int m = 0; m < 20; ++m) {
+      double x = 0.0, v = w0, a = a0, jerk = 0.0, best = -1e300;
+      const double h = 1e-3;
+      for (int k = 0; k * h <= t1 + 1e-12; ++k) {
+        if (k % 100 == 0) jerk = j_max * (2.0 * unit(rng) - 1.0);
+        double jj = jerk;
+        if (a + jj * h > a_max || a + jj * h < -a_max) jj = 0.0;
+        // Keep the speed within the cap with the acceleration still controllable.
+        if (v + a * std::abs(a) / (2.0 * j_max) > cap - 1e-9 && a > 0.0) jj = -j_max;
+        if (v + a * std::abs(a) / (2.0 * j_max) < -cap + 1e-9 && a < 0.0) jj = j_max;
+        if (k * h >= t0 - 1e-12) best = std::max(best, x);
+        x += v * h + 0.5 * a * h * h + jj * h * h * h / 6.0;
+        v += a * h + 0.5 * jj * h * h;
+        a += jj * h;
+      }
+      EXPECT_GE(best, bound - 2e-3) << "trial " << trial << " w0 " << w0 << " a0 " << a0;
+    }
+  }
 }
 
 TEST(Params, UniformLayersKeepCountAndHorizon) {

@@ -42,10 +42,10 @@ namespace asvp::eval {
 
 // ------------------------------------------------------------------ methods
 
-/// Names accepted by method_params(), in display order.
+/// The built-in method names (asvp/data/methods.hpp), in display order.
 [[nodiscard]] std::vector<std::string> method_names();
-/// The planner parameters of a named method ("asvp" = default PlannerParams), nullopt for an
-/// unknown name. The hook where presets (ablations, STV-like) plug in.
+/// The planner parameters of a method: a built-in name ("asvp" = default PlannerParams, "stv",
+/// the ablations) or the path of a JSON preset file; nullopt when neither.
 [[nodiscard]] std::optional<PlannerParams> method_params(std::string_view name);
 
 // ------------------------------------------------------------------ configuration
