@@ -59,6 +59,7 @@
     targetLane: unpack(C.target_lane, 1, false),
     message: unpack(C.message, 1, false).map(function (k) { return C.messages[k]; }),
     planUs: C.plan_us === null ? null : unpack(C.plan_us, 1, false),
+    cpuUs: C.cpu_us === null || C.cpu_us === undefined ? null : unpack(C.cpu_us, 1, false),
     detail: unpack(C.detail, 1, false)
   };
   var detailIndex = {};
@@ -81,7 +82,19 @@
     if (k === undefined) return null;
     var d = D.details[k];
     var tr = d.traj;
-    var cols = tr.map(function (s, i) { return unpack(s, (i === 3 || i === 4) ? 100 : 1000, true); });
+    var scales = [1000, 1000, 1000, 1000, 1000, 100, 100, 100, 100];
+    var cols = tr.map(function (s, i) { return unpack(s, scales[i], true); });
+    if (tr[0].charAt(0) === "=") {
+      var step = +tr[0].slice(1) / 1000;
+      cols[0] = cols[1].map(function (v, k) { return k * step; });
+    }
+    // World coordinates of the samples on the straight reference line.
+    var ch = Math.cos(d.ref[2]), sh = Math.sin(d.ref[2]);
+    var xs = [], ys = [];
+    for (var q = 0; q < cols[1].length; ++q) {
+      xs.push(d.ref[0] + (cols[1][q] + d.s0) * ch - cols[2][q] * sh);
+      ys.push(d.ref[1] + (cols[1][q] + d.s0) * sh + cols[2][q] * ch);
+    }
     var a = unpack(d.agents, 1, false), agents = [];
     for (var i = 0; i + 6 < a.length; i += 7) {
       agents.push({ id: a[i], s: a[i + 1] / 1000, d: a[i + 2] / 1000, v: a[i + 3] / 1000,
@@ -92,8 +105,8 @@
     var out = {
       c: c, s0: d.s0, d0: d.d0, ref: d.ref, exact: d.exact,
       lanes: d.lanes.map(function (l) { return { exists: l[0] === 1, index: l[1], centre: l[2], lo: l[3], hi: l[4] }; }),
-      t: cols[0], s: cols[1], d: cols[2], x: cols[3], y: cols[4],
-      sDot: cols[5], dDot: cols[6], sDdot: cols[7], dDdot: cols[8], sJerk: cols[9], dJerk: cols[10],
+      t: cols[0], s: cols[1], d: cols[2], x: xs, y: ys,
+      sDot: cols[3], dDot: cols[4], sDdot: cols[5], dDdot: cols[6], sJerk: cols[7], dJerk: cols[8],
       seq: boxes(d.seq), cor: boxes(d.cor), vox: d.vox === null ? null : boxes(d.vox),
       cand: d.cand, agents: agents, reconstructed: d.agents_reconstructed
     };
@@ -142,21 +155,36 @@
   }
   Plot.prototype.px = function (x) { return this.left + (x - this.x0) / (this.x1 - this.x0) * this.width; };
   Plot.prototype.py = function (y) { return this.top + (this.y1 - y) / (this.y1 - this.y0) * this.height; };
-  Plot.prototype.axes = function (parts, xl, yl, title) {
+  // Grid lines, drawn first (under the content).
+  Plot.prototype.grid = function (parts) {
     var xs = niceStep(this.x1 - this.x0, 8), ys = niceStep(this.y1 - this.y0, 5), v;
     for (v = Math.ceil(this.x0 / xs - 1e-9) * xs; v <= this.x1 + 1e-9; v += xs) {
       var X = num(this.px(v));
       parts.push("<line class='grid' x1='" + X + "' y1='" + num(this.top) + "' x2='" + X + "' y2='" + num(this.top + this.height) + "'/>");
-      parts.push("<text x='" + X + "' y='" + num(this.top + this.height + 13) + "' text-anchor='middle'>" + (+v.toFixed(6)) + "</text>");
     }
     for (v = Math.ceil(this.y0 / ys - 1e-9) * ys; v <= this.y1 + 1e-9; v += ys) {
       var Y = num(this.py(v));
       parts.push("<line class='grid' x1='" + num(this.left) + "' y1='" + Y + "' x2='" + num(this.left + this.width) + "' y2='" + Y + "'/>");
-      parts.push("<text x='" + num(this.left - 5) + "' y='" + num(+Y + 3.5) + "' text-anchor='end'>" + (+v.toFixed(6)) + "</text>");
+    }
+  };
+  // Frame, ticks, labels and title, drawn last.
+  Plot.prototype.axes = function (parts, xl, yl, title, yTicks) {
+    var xs = niceStep(this.x1 - this.x0, 8), ys = niceStep(this.y1 - this.y0, 5), v;
+    for (v = Math.ceil(this.x0 / xs - 1e-9) * xs; v <= this.x1 + 1e-9; v += xs) {
+      var X = num(this.px(v));
+      parts.push("<line class='axis' x1='" + X + "' y1='" + num(this.top + this.height) + "' x2='" + X + "' y2='" + num(this.top + this.height + 4) + "'/>");
+      parts.push("<text x='" + X + "' y='" + num(this.top + this.height + 14) + "' text-anchor='middle'>" + (+v.toFixed(6)) + "</text>");
+    }
+    if (yTicks !== false) {
+      for (v = Math.ceil(this.y0 / ys - 1e-9) * ys; v <= this.y1 + 1e-9; v += ys) {
+        var Y = num(this.py(v));
+        parts.push("<line class='axis' x1='" + num(this.left - 4) + "' y1='" + Y + "' x2='" + num(this.left) + "' y2='" + Y + "'/>");
+        parts.push("<text x='" + num(this.left - 6) + "' y='" + num(+Y + 3.5) + "' text-anchor='end'>" + (+v.toFixed(6)) + "</text>");
+      }
     }
     parts.push("<rect class='axis' x='" + num(this.left) + "' y='" + num(this.top) + "' width='" + num(this.width) + "' height='" + num(this.height) + "'/>");
     if (xl) parts.push("<text x='" + num(this.left + this.width / 2) + "' y='" + num(this.top + this.height + 27) + "' text-anchor='middle'>" + esc(xl) + "</text>");
-    if (yl) parts.push("<text transform='translate(" + num(this.left - 34) + "," + num(this.top + this.height / 2) + ") rotate(-90)' text-anchor='middle'>" + esc(yl) + "</text>");
+    if (yl) parts.push("<text transform='translate(" + num(this.left - 38) + "," + num(this.top + this.height / 2) + ") rotate(-90)' text-anchor='middle'>" + esc(yl) + "</text>");
     if (title) parts.push("<text class='title' x='" + num(this.left) + "' y='" + num(this.top - 6) + "'>" + esc(title) + "</text>");
   };
   Plot.prototype.clip = function (parts, id) {
@@ -174,7 +202,8 @@
                (clip ? " clip-path='url(#" + clip + ")'" : "") + " points='" + pts.join(" ") + "'/>");
   };
   function svgOpen(w, h, cls) {
-    return "<svg xmlns='" + SVGNS + "' class='plot " + (cls || "") + "' width='" + w + "' height='" + h + "' viewBox='0 0 " + w + " " + h + "'>";
+    return "<svg xmlns='" + SVGNS + "' class='plot " + (cls || "") + "' viewBox='0 0 " + w + " " + h + "' style='width:100%;max-width:" + w +
+      "px;height:auto'>";
   }
 
   // ---------------------------------------------------------------- state
@@ -351,6 +380,7 @@
       var clip = "stclip" + k;
       p.clip(parts, clip);
       if (!band.exists) parts.push("<rect x='" + num(p.left) + "' y='" + num(p.top) + "' width='" + pw + "' height='" + ph + "' fill='#f0f0f0'/>");
+      p.grid(parts);
       parts.push("<g clip-path='url(#" + clip + ")'>");
       all.forEach(function (b) {
         if (b.lane !== k) return;
@@ -401,6 +431,7 @@
     var p = new Plot(60, 20, W - 100, H - 60, 0, horizon, lo - 0.5, hi + 0.5);
     var parts = [svgOpen(W, H, "dt")];
     p.clip(parts, "dtclip");
+    p.grid(parts);
     parts.push("<g clip-path='url(#dtclip)'>");
     d.lanes.forEach(function (l, k) {
       if (!l.exists) return;
@@ -461,10 +492,11 @@
       s[1].forEach(function (v) { lo = Math.min(lo, v); hi = Math.max(hi, v); });
       var pad = 0.12 * (hi - lo + 1e-9);
       var p = new Plot(60 + col * (pw + gx), 22 + row * (ph + gy), pw, ph, 0, horizon, lo - pad, hi + pad);
-      p.axes(parts, row === 2 ? "t [s]" : "", "", s[0]);
+      p.grid(parts);
       p.hline(parts, s[2], "#d62728");
       p.hline(parts, s[3], "#d62728");
       p.polyline(parts, d.t, s[1], "#1f5fbf", 1.8, "profile");
+      p.axes(parts, row === 2 ? "t [s]" : "", "", s[0]);
     });
     parts.push("</svg>");
     el("profiles").innerHTML = parts.join("");
@@ -494,8 +526,8 @@
                    "' height='" + num(p.height) + "' fill='#e2e2e2'/>");
       });
     });
-    p1.axes(parts, "", "longitudinal speed [m/s]", "ego longitudinal speed");
-    p2.axes(parts, "t [s]", "lateral speed [m/s]", "ego lateral speed");
+    p1.grid(parts);
+    p2.grid(parts);
     [p1, p2].forEach(function (p) {
       D.run.lane_changes.forEach(function (l) {
         parts.push("<line class='lane-change' x1='" + num(p.px(l[0])) + "' x2='" + num(p.px(l[0])) + "' y1='" + num(p.top) + "' y2='" + num(p.top + p.height) +
@@ -508,6 +540,8 @@
     p2.hline(parts, -L.v_d_max, "#d62728");
     p1.polyline(parts, t, vLon, "#1f5fbf", 1.2, "run-curve");
     p2.polyline(parts, t, vLat, "#1f5fbf", 1.2, "run-curve");
+    p1.axes(parts, "", "longitudinal speed [m/s]", "ego longitudinal speed");
+    p2.axes(parts, "t [s]", "lateral speed [m/s]", "ego lateral speed");
     var egoId = vehicles.id[D.ego];
     D.collisions.forEach(function (c) {
       if (c[1] !== egoId && c[2] !== egoId) return;
@@ -539,25 +573,45 @@
     el("run-strip").innerHTML = sp.join("");
     runPlots.strip = ps;
 
-    // Planning time per cycle.
+    // Planning time per cycle (logarithmic axis): wall clock and, when known, thread CPU time.
     if (cycles.planUs) {
-      var ms = [], tt = [];
-      for (var k = 0; k < cycles.n; ++k) if (cycles.planUs[k] >= 0) { ms.push(cycles.planUs[k] / 1000); tt.push(cycles.t[k]); }
-      var sorted = ms.slice().sort(function (a, b) { return a - b; });
-      var median = sorted.length % 2 ? sorted[(sorted.length - 1) / 2] : 0.5 * (sorted[sorted.length / 2 - 1] + sorted[sorted.length / 2]);
-      var p99 = sorted[Math.max(Math.ceil(0.99 * sorted.length), 1) - 1];
-      var pt = new Plot(60, 24, W - 100, 170, 0, tEnd, 0, Math.max(sorted[sorted.length - 1] * 1.1, 1));
-      var tp = [svgOpen(W, 236, "run-time clickable")];
-      pt.axes(tp, "t [s]", "planning time [ms]", "planning time per cycle: median " + fmt(median, 2) + " ms, p99 " + fmt(p99, 2) + " ms, max " +
-              fmt(sorted[sorted.length - 1], 2) + " ms");
-      var path = [];
-      for (var i = 0; i < ms.length; ++i) path.push("M" + num(pt.px(tt[i])) + " " + num(pt.py(ms[i])) + "h0.01");
-      tp.push("<path class='time-points' d='" + path.join("") + "' stroke='#1f5fbf' stroke-width='2.6' stroke-linecap='round'/>");
-      pt.hline(tp, median, "#444", "median");
-      pt.hline(tp, p99, "#ff7f0e", "p99");
+      var series = [[cycles.planUs, "#1f5fbf", "time-points", "wall"]];
+      if (cycles.cpuUs) series.unshift([cycles.cpuUs, "#ff7f0e", "cpu-points", "CPU"]);
+      var lo = Infinity, hi = 0;
+      series.forEach(function (q) { q[0].forEach(function (v) { if (v > 0) { lo = Math.min(lo, v / 1000); hi = Math.max(hi, v / 1000); } }); });
+      if (!isFinite(lo)) { lo = 1; hi = 1; }
+      var d0 = Math.floor(Math.log10(lo)), d1 = Math.max(Math.ceil(Math.log10(hi)), d0 + 1);
+      var pt = new Plot(60, 24, W - 100, 190, 0, tEnd, d0, d1);
+      var Yl = function (v) { return pt.py(Math.log10(Math.max(v, Math.pow(10, d0)))); };
+      var tp = [svgOpen(W, 256, "run-time clickable")];
+      var titles = [];
+      for (var dec = d0; dec <= d1 + 1e-9; ++dec) {
+        [1, 2, 5].forEach(function (m) {
+          var v = m * Math.pow(10, dec);
+          if (Math.log10(v) > d1 + 1e-9) return;
+          tp.push("<line class='grid' x1='" + num(pt.left) + "' x2='" + num(pt.left + pt.width) + "' y1='" + num(Yl(v)) + "' y2='" + num(Yl(v)) + "'" +
+                  (m === 1 ? " style='stroke:#ddd'" : "") + "/>");
+          tp.push("<text x='" + num(pt.left - 6) + "' y='" + num(Yl(v) + 3.5) + "' text-anchor='end'>" + (+v.toPrecision(3)) + "</text>");
+        });
+      }
+      series.forEach(function (q) {
+        var ms = [], path = [];
+        for (var k = 0; k < cycles.n; ++k) if (q[0][k] >= 0) {
+          ms.push(q[0][k] / 1000);
+          path.push("M" + num(pt.px(cycles.t[k])) + " " + num(Yl(q[0][k] / 1000)) + "h0.01");
+        }
+        if (!ms.length) return;
+        var sorted = ms.slice().sort(function (a, b) { return a - b; });
+        var median = sorted.length % 2 ? sorted[(sorted.length - 1) / 2] : 0.5 * (sorted[sorted.length / 2 - 1] + sorted[sorted.length / 2]);
+        var p99 = sorted[Math.max(Math.ceil(0.99 * sorted.length), 1) - 1];
+        titles.push(q[3] + " median " + fmt(median, 2) + " ms, p99 " + fmt(p99, 2) + " ms, max " + fmt(sorted[sorted.length - 1], 2) + " ms");
+        tp.push("<path class='" + q[2] + "' d='" + path.join("") + "' stroke='" + q[1] + "' stroke-width='2.6' stroke-linecap='round'/>");
+      });
+      pt.axes(tp, "t [s]", "planning time [ms] (log)", "planning time per cycle: " + titles.reverse().join("; "), false);
       tp.push("<line id='cursor-time' class='cursor' x1='0' x2='0' y1='" + num(pt.top) + "' y2='" + num(pt.top + pt.height) + "'/>");
       tp.push("</svg>");
-      el("run-time").innerHTML = tp.join("");
+      el("run-time").innerHTML = tp.join("") + "<div class='legend'><span class='sw plan' style='background:#1f5fbf'></span>wall clock of Planner::plan" +
+        (cycles.cpuUs ? " <span class='sw plan' style='background:#ff7f0e'></span>thread CPU time (unaffected by other load on the machine)" : "") + "</div>";
       runPlots.time = pt;
     } else {
       el("run-time").innerHTML = "<p class='empty'>No planning times in this source (pass the cycle CSV with --cycles).</p>";
@@ -695,13 +749,25 @@
     out.run_curves = count("#run-speed .run-curve");
     out.lane_change_marks = count("#run-speed .lane-change");
     out.time_points = count("#run-time .time-points");
-    play();
+    // Through the controls a reader uses: the Play button, then pause, one step, the slider.
+    el("play").click();
     out.playing = state.playing;
     setTimeout(function () {
       out.frame_after = state.frame;
-      pause();
+      el("play").click();
+      out.paused = !state.playing;
       out.vehicles_after = count("#bev .vehicle");
-      out.ok = caughtErrors.length === 0 && out.frame_after > out.frame_before;
+      var f0 = state.frame;
+      el("step-back").click();
+      out.step_back_ok = state.frame === Math.max(f0 - 1, 0);
+      el("step-fwd").click();
+      out.step_fwd_ok = state.frame === f0;
+      var slider = el("slider");
+      slider.value = String(Math.floor((nFrames - 1) / 2));
+      slider.dispatchEvent(new Event("input"));
+      out.slider_ok = state.frame === Math.floor((nFrames - 1) / 2);
+      out.ok = caughtErrors.length === 0 && out.frame_after > out.frame_before && out.paused && out.step_back_ok &&
+        out.step_fwd_ok && out.slider_ok;
       var pre = el("selftest-result");
       pre.textContent = "SELFTEST " + JSON.stringify(out);
       pre.hidden = false;

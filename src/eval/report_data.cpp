@@ -195,26 +195,37 @@ void write_detail(Out& o, const CycleView& c, int index) {
   }
   o.close(']');
   kv_bool(o, "exact", c.exact_derivatives);
-  // Trajectory: t [ms], s [mm from s0], d [mm], x, y [cm], then s_dot, d_dot [mm/s],
-  // s_ddot, d_ddot [mm/s^2], s_jerk, d_jerk [mm/s^3]; all delta-encoded.
-  std::vector<std::vector<double>> cols(11);
+  // Trajectory: t [ms] ("=N": every N ms from 0), s [mm from s0], d [mm], s_dot, d_dot
+  // [mm/s], s_ddot, d_ddot [cm/s^2], s_jerk, d_jerk [cm/s^3]; delta-encoded. The page maps
+  // (s, d) to the world with the straight reference line `ref`.
+  std::vector<std::vector<double>> cols(9);
   for (const Sample& p : c.trajectory) {
     cols[0].push_back(p.t);
     cols[1].push_back(p.s - c.ego_s);
     cols[2].push_back(p.d);
-    cols[3].push_back(p.x);
-    cols[4].push_back(p.y);
-    cols[5].push_back(p.s_dot);
-    cols[6].push_back(p.d_dot);
-    cols[7].push_back(p.s_ddot);
-    cols[8].push_back(p.d_ddot);
-    cols[9].push_back(p.s_jerk);
-    cols[10].push_back(p.d_jerk);
+    cols[3].push_back(p.s_dot);
+    cols[4].push_back(p.d_dot);
+    cols[5].push_back(p.s_ddot);
+    cols[6].push_back(p.d_ddot);
+    cols[7].push_back(p.s_jerk);
+    cols[8].push_back(p.d_jerk);
   }
+  const double scales[9] = {1000.0, 1000.0, 1000.0, 1000.0, 1000.0, 100.0, 100.0, 100.0, 100.0};
   o.key("traj");
   o.open('[');
   for (std::size_t k = 0; k < cols.size(); ++k) {
-      o.str(pack(cols[k], (k == 3 || k == 4) ? 100.0 : 1000.0));
+    if (k == 0) {
+      // Uniform sampling from 0 (the logs' 0.2 s) in short form.
+      bool uniform = cols[0].size() >= 2 && quantize(cols[0][0], 1000.0) == 0;
+      const long long step = cols[0].size() >= 2 ? quantize(cols[0][1], 1000.0) : 0;
+      for (std::size_t i = 1; uniform && i < cols[0].size(); ++i)
+        uniform = quantize(cols[0][i], 1000.0) == static_cast<long long>(i) * step;
+      if (uniform && step > 0) {
+        o.str("=" + std::to_string(step));
+        continue;
+      }
+    }
+    o.str(pack(cols[k], scales[k]));
   }
   o.close(']');
   kv_str(o, "seq", pack_boxes(c.sequence, c.ego_s));
@@ -406,8 +417,8 @@ std::string report_data_json(const Episode& e, const ReportOptions& options) {
   {
     std::vector<std::string> statuses, messages;
     std::map<std::string, int> status_index, message_index;
-    std::vector<double> t, frame, status, behavior, fallback, ego_lane, target_lane, message, plan_us, detail;
-    bool have_us = false;
+    std::vector<double> t, frame, status, behavior, fallback, ego_lane, target_lane, message, plan_us, cpu_us, detail;
+    bool have_us = false, have_cpu = false;
     for (std::size_t k = 0; k < e.cycles.size(); ++k) {
       const CycleView& c = e.cycles[k];
       t.push_back(c.t);
@@ -420,6 +431,8 @@ std::string report_data_json(const Episode& e, const ReportOptions& options) {
       message.push_back(intern(messages, message_index, c.message));
       plan_us.push_back(c.plan_us.value_or(-1.0));
       have_us = have_us || c.plan_us.has_value();
+      cpu_us.push_back(c.cpu_us.value_or(-1.0));
+      have_cpu = have_cpu || c.cpu_us.has_value();
       detail.push_back(keep[k]);
     }
     o.key("cycles");
@@ -439,6 +452,9 @@ std::string report_data_json(const Episode& e, const ReportOptions& options) {
     string_array(o, messages);
     o.key("plan_us");
       if (have_us) o.str(pack(plan_us, 1.0, false));
+    else o.raw("null");
+    o.key("cpu_us");
+    if (have_cpu) o.str(pack(cpu_us, 1.0, false));
     else o.raw("null");
     kv_str(o, "detail", pack(detail, 1.0, false));
     o.close('}');

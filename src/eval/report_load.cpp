@@ -427,6 +427,7 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
     }
     const auto col_time = std::find(cols.begin(), cols.end(), "time") - cols.begin();
     const auto col_us = std::find(cols.begin(), cols.end(), "plan_us") - cols.begin();
+    const auto col_cpu = std::find(cols.begin(), cols.end(), "cpu_us") - cols.begin();
     if (col_us == static_cast<long>(cols.size())) {
       e.notes.push_back("the cycle CSV " + std::filesystem::path(csv).filename().string() + " has no plan_us column");
     } else {
@@ -441,6 +442,8 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
         const double t = col_time < static_cast<long>(cells.size()) ? std::atof(cells[static_cast<std::size_t>(col_time)].c_str()) : e.cycles[k].t;
         if (std::abs(t - e.cycles[k].t) > 1e-3) continue;  // rows of another run
         e.cycles[k].plan_us = std::atof(cells[static_cast<std::size_t>(col_us)].c_str());
+        if (col_cpu < static_cast<long>(cells.size()))
+          e.cycles[k].cpu_us = std::atof(cells[static_cast<std::size_t>(col_cpu)].c_str());
         ++k;
         ++matched;
       }

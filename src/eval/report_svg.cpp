@@ -94,18 +94,27 @@ void define_clip(Svg& svg, const Panel& p, const std::string& id) {
            "' height='" + f1(p.height) + "'/></clipPath>\n";
 }
 
+// Grid lines (drawn first, under the content).
+void grid(Svg& svg, const Panel& p) {
+  const double xs = nice_step(p.x1 - p.x0, 8);
+  for (double x = std::ceil(p.x0 / xs - 1e-9) * xs; x <= p.x1 + 1e-9; x += xs)
+    svg.line(p.px(x), p.top, p.px(x), p.top + p.height, "#eeeeee");
+  const double ys = nice_step(p.y1 - p.y0, 5);
+  for (double y = std::ceil(p.y0 / ys - 1e-9) * ys; y <= p.y1 + 1e-9; y += ys)
+    svg.line(p.left, p.py(y), p.left + p.width, p.py(y), "#eeeeee");
+}
+
+// Frame, ticks, labels, title (drawn last, over the content).
 void axes(Svg& svg, const Panel& p, const std::string& xl, const std::string& yl, const std::string& title = {}) {
   const double xs = nice_step(p.x1 - p.x0, 8);
   for (double x = std::ceil(p.x0 / xs - 1e-9) * xs; x <= p.x1 + 1e-9; x += xs) {
     const double X = p.px(x);
-    svg.line(X, p.top, X, p.top + p.height, "#eeeeee");
     svg.line(X, p.top + p.height, X, p.top + p.height + 4, "#333333");
     svg.text(X, p.top + p.height + 15, g(x), "middle", 10);
   }
   const double ys = nice_step(p.y1 - p.y0, 5);
   for (double y = std::ceil(p.y0 / ys - 1e-9) * ys; y <= p.y1 + 1e-9; y += ys) {
     const double Y = p.py(y);
-    svg.line(p.left, Y, p.left + p.width, Y, "#eeeeee");
     svg.line(p.left - 4, Y, p.left, Y, "#333333");
     svg.text(p.left - 6, Y + 3.5, g(y), "end", 10);
   }
@@ -181,8 +190,8 @@ std::string birdseye_svg(const Episode& e, int cycle) {
       ex = p.x;
       ey = p.y;
     }
-  const double scale = 6.0;  // px per m
-  const double x0 = ex - 50.0, x1 = ex + 150.0;
+  const double scale = 8.5;  // px per m
+  const double x0 = ex - 30.0, x1 = ex + 110.0;
   double y_lo = ey - 10.0, y_hi = ey + 10.0;
   if (e.road.kind == "straight") {
     y_lo = -0.5 * e.road.lane_width - 1.0;
@@ -307,7 +316,7 @@ std::string st_dt_svg(const Episode& e, int cycle) {
   const double ego_len = e.vehicles[static_cast<std::size_t>(e.ego)].length;
 
   const double pw = 380, ph = 300, gap = 70;
-  const double W = 3 * pw + 2 * gap + 110, H = 60 + ph + 60 + 230 + 60;
+  const double W = 3 * pw + 2 * gap + 110, H = 60 + ph + 60 + 230 + 75;
   Svg svg(W, H);
   svg.text(20, 22, "s-t per lane and d-t, " + cycle_title(e, cycle), "start", 13, " font-weight='bold'");
   std::string sub = c.has_all_voxels ? "all voxels (filled), chosen sequence (bold outline), revised corridor (dashed)"
@@ -328,6 +337,7 @@ std::string st_dt_svg(const Episode& e, int cycle) {
     if (band.exists) title += " (road lane " + std::to_string(band.lane_index) + ")";
     else title += " (none)";
     if (!band.exists) svg.rect(p.left, p.top, p.width, p.height, "#f0f0f0", "none");
+    grid(svg, p);
     svg.s += "<g clip-path='url(#" + clip + ")'>\n";
     for (const Box& b : all) {
       if (b.lane != lane) continue;
@@ -385,6 +395,7 @@ std::string st_dt_svg(const Episode& e, int cycle) {
   }
   Panel p{80, 70 + ph + 80, 3 * pw + 2 * gap, 230, 0.0, horizon, d_lo - 0.5, d_hi + 0.5};
   define_clip(svg, p, "dt");
+  grid(svg, p);
   svg.s += "<g clip-path='url(#dt)'>\n";
   for (int k = 0; k < 3; ++k) {
     const LaneBandView& b = c.lanes[static_cast<std::size_t>(k)];
@@ -449,10 +460,11 @@ std::string profiles_svg(const Episode& e, int cycle) {
     }
     const double pad = 0.12 * (y1 - y0 + 1e-9);
     Panel p{80 + col * (pw + gx), 70 + row * (ph + gy), pw, ph, 0.0, horizon, y0 - pad, y1 + pad};
-    axes(svg, p, row == 2 ? "t [s]" : "", "", names[k]);
+    grid(svg, p);
     hline(svg, p, lo[k], "#d62728");
     hline(svg, p, hi[k], "#d62728");
     polyline(svg, p, t, ys[static_cast<std::size_t>(k)], "#1f5fbf", 1.8);
+    axes(svg, p, row == 2 ? "t [s]" : "", "", names[k]);
   }
   return svg.done();
 }
@@ -486,8 +498,8 @@ std::string run_speed_svg(const Episode& e) {
       svg.rect(a, p->top, std::max(b - a, 0.5), p->height, "#e2e2e2", "none", " class='following'");
     }
   }
-  axes(svg, top, "", "longitudinal speed [m/s]");
-  axes(svg, bottom, "t [s]", "lateral speed [m/s]");
+  grid(svg, top);
+  grid(svg, bottom);
   for (const Panel* p : {&top, &bottom}) {
     for (const LaneChange& l : r.lane_changes) {
       svg.line(p->px(l.t), p->top, p->px(l.t), p->top + p->height, "#2ca02c", 1.0, " class='lane-change' stroke-dasharray='3,2'");
@@ -501,6 +513,8 @@ std::string run_speed_svg(const Episode& e) {
   hline(svg, bottom, -L.v_d_max, "#d62728");
   polyline(svg, top, r.t, r.v_lon, "#1f5fbf", 1.2);
   polyline(svg, bottom, r.t, r.v_lat, "#1f5fbf", 1.2);
+  axes(svg, top, "", "longitudinal speed [m/s]");
+  axes(svg, bottom, "t [s]", "lateral speed [m/s]");
   for (const CollisionMark& c : e.collisions) {
     if (c.a != e.vehicles[static_cast<std::size_t>(e.ego)].id && c.b != e.vehicles[static_cast<std::size_t>(e.ego)].id) continue;
     const double X = top.px(c.t), Y = top.top + top.height - 10;
@@ -511,37 +525,85 @@ std::string run_speed_svg(const Episode& e) {
 }
 
 std::string planning_time_svg(const Episode& e) {
-  std::vector<double> t, ms;
-  for (const CycleView& c : e.cycles)
+  std::vector<double> t, ms, cpu_t, cpu_ms;
+  for (const CycleView& c : e.cycles) {
     if (c.plan_us) {
       t.push_back(c.t);
       ms.push_back(*c.plan_us / 1000.0);
     }
-  const double W = 1200, H = 340;
+    if (c.cpu_us) {
+      cpu_t.push_back(c.t);
+      cpu_ms.push_back(*c.cpu_us / 1000.0);
+    }
+  }
+  const double W = 1200, H = 360;
   Svg svg(W, H);
   if (ms.empty()) {
     svg.text(20, 30, "No planning times in " + e.source + " (pass the cycle CSV)", "start", 13);
     return svg.done();
   }
-  std::vector<double> sorted = ms;
-  std::sort(sorted.begin(), sorted.end());
-  const double median = sorted.size() % 2 ? sorted[sorted.size() / 2]
-                                          : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
-  const std::size_t rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(sorted.size())));
-  const double p99 = sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
+  const auto stats = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const double median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    const std::size_t rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(v.size())));
+    return std::array<double, 3>{median, v[std::clamp<std::size_t>(rank, 1, v.size()) - 1], v.back()};
+  };
+  const auto wall = stats(ms);
+  double lo = kInf, hi = 0.0;
+  for (const auto* v : {&ms, &cpu_ms})
+    for (const double x : *v)
+      if (x > 0.0) {
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+  if (!std::isfinite(lo)) lo = hi = 1.0;
+  // Logarithmic time axis: whole decades around the data.
+  const double d0 = std::floor(std::log10(lo)), d1 = std::max(std::ceil(std::log10(hi)), d0 + 1.0);
   const double t_end = std::max(t.back(), 1.0);
-  const Panel p{80, 60, W - 120, 220, 0.0, t_end, 0.0, std::max(sorted.back() * 1.1, 1.0)};
-  svg.text(20, 22, "Planning time per cycle: median " + f2(median) + " ms, p99 " + f2(p99) + " ms, max " + f2(sorted.back()) + " ms",
-           "start", 13, " font-weight='bold'");
-  svg.text(20, 40, "wall clock of Planner::plan (PlanResult timing), from " + e.source, "start", 10, " fill='#555555'");
-  axes(svg, p, "t [s]", "planning time [ms]");
-  std::string pts;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    svg.s += "<circle cx='" + f1(p.px(t[i])) + "' cy='" + f1(p.py(ms[i])) + "' r='1.3' fill='#1f5fbf'/>";
+  const Panel p{80, 60, W - 120, 230, 0.0, t_end, d0, d1};
+  const auto Y = [&](double v) { return p.py(std::log10(std::max(v, std::pow(10.0, d0)))); };
+  std::string title = "Planning time per cycle: wall median " + f2(wall[0]) + " ms, p99 " + f2(wall[1]) + " ms, max " + f2(wall[2]) + " ms";
+  if (!cpu_ms.empty()) {
+    const auto cpu = stats(cpu_ms);
+    title += "; CPU median " + f2(cpu[0]) + " ms, p99 " + f2(cpu[1]) + " ms";
   }
-  svg.s += "\n";
-  hline(svg, p, median, "#444444", "median");
-  hline(svg, p, p99, "#ff7f0e", "p99");
+  svg.text(20, 22, title, "start", 13, " font-weight='bold'");
+  svg.text(20, 40, "blue: wall clock of Planner::plan, orange: thread CPU time (unaffected by a loaded machine); from " + e.source,
+           "start", 10, " fill='#555555'");
+  for (double dec = d0; dec <= d1 + 1e-9; dec += 1.0) {
+    for (const double m : {1.0, 2.0, 5.0}) {
+      const double v = m * std::pow(10.0, dec);
+      if (std::log10(v) > d1 + 1e-9) break;
+      svg.line(p.left, Y(v), p.left + p.width, Y(v), m == 1.0 ? "#dddddd" : "#f2f2f2");
+      svg.line(p.left - 4, Y(v), p.left, Y(v), "#333333");
+      svg.text(p.left - 6, Y(v) + 3.5, g(v), "end", 10);
+    }
+  }
+  const auto dots = [&](const std::vector<double>& tt, const std::vector<double>& vv, const char* colour, const char* cls) {
+    svg.s += std::string("<path class='") + cls + "' stroke='" + colour + "' stroke-width='2.4' stroke-linecap='round' d='";
+    for (std::size_t i = 0; i < tt.size(); ++i) {
+      // (appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "M" + std::string)
+      svg.s += 'M';
+      svg.s += f1(p.px(tt[i]));
+      svg.s += ' ';
+      svg.s += f1(Y(vv[i]));
+      svg.s += "h0.01";
+    }
+    svg.s += "'/>\n";
+  };
+  dots(cpu_t, cpu_ms, "#ff7f0e", "cpu-points");
+  dots(t, ms, "#1f5fbf", "time-points");
+  svg.line(p.left, Y(wall[0]), p.left + p.width, Y(wall[0]), "#1f5fbf", 1.0, " stroke-dasharray='6,3'");
+  // x ticks and frame.
+  const double xs = nice_step(p.x1 - p.x0, 8);
+  for (double x = 0.0; x <= p.x1 + 1e-9; x += xs) {
+    svg.line(p.px(x), p.top + p.height, p.px(x), p.top + p.height + 4, "#333333");
+    svg.text(p.px(x), p.top + p.height + 15, g(x), "middle", 10);
+  }
+  svg.rect(p.left, p.top, p.width, p.height, "none", "#333333");
+  svg.text(p.left + p.width / 2, p.top + p.height + 30, "t [s]", "middle", 11);
+  svg.s += "<text transform='translate(" + f1(p.left - 44) + "," + f1(p.top + p.height / 2) +
+           ") rotate(-90)' text-anchor='middle' font-size='11'>planning time [ms] (log)</text>\n";
   return svg.done();
 }
 

@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """Browser test of `asvp view` (standard library only).
 
-For a known closed-loop episode log and for a plan result:
+For a known closed-loop episode log (made here by `asvp closed-loop --out DIR` with a fixed seed,
+or given with --log) and for a plan result:
   1. `asvp view LOG -o report.html --cycle K` (twice: the bytes must be identical);
   2. chromium --headless --dump-dom report.html#selftest: the page plays a few frames and writes
      what it drew into <pre id="selftest-result">; the counts must equal those computed here
      from the log (voxels, corridor boxes and vehicles of cycle K, lane changes of the run), the
-     replay must have advanced, and the page must have caught no error;
+     replay must have advanced, and neither the page (its error hooks) nor chromium's console log
+     (--enable-logging=stderr) may show an error;
   3. chromium --screenshot: a PNG of the page, kept in --work as a test artefact.
 Exit 0 pass, 1 fail, 77 skipped (chromium not installed).
 """
@@ -45,7 +47,9 @@ def find_chromium():
 def chromium(browser, args, timeout=240):
     profile = tempfile.mkdtemp(prefix="asvp-chromium-")
     try:
-        cmd = [browser] + FLAGS + ["--user-data-dir=" + profile] + args
+        # No network: every host resolves nowhere, no proxy is asked; the page needs none.
+        cmd = [browser] + FLAGS + ["--user-data-dir=" + profile, "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE localhost",
+                                   "--no-proxy-server"] + args
         r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=timeout)
         return r.returncode, r.stdout.decode("utf-8", "replace"), r.stderr.decode("utf-8", "replace")
     finally:
@@ -54,14 +58,20 @@ def chromium(browser, args, timeout=240):
 
 def selftest(browser, page, extra_hash=""):
     url = "file://" + os.path.abspath(page) + "#selftest" + extra_hash
-    code, out, err = chromium(browser, ["--virtual-time-budget=8000", "--dump-dom", url])
+    code, out, err = chromium(browser, ["--virtual-time-budget=8000", "--enable-logging=stderr", "--v=0",
+                                        "--dump-dom", url])
     marker = "SELFTEST "
     at = out.find(marker)
     if at < 0:
         print(err[-3000:])
         return None
     end = out.find("</pre>", at)
-    return json.loads(html.unescape(out[at + len(marker):end]))
+    result = json.loads(html.unescape(out[at + len(marker):end]))
+    # What the page wrote to its console, as chromium logs it: '...:INFO:CONSOLE(12)] "text", source: ...'.
+    # Errors (console.error, uncaught exceptions, failed loads) are ERROR or mention Uncaught.
+    result["console_errors"] = [line for line in err.splitlines()
+                                if "CONSOLE" in line and (":ERROR:" in line or "Uncaught" in line or "Failed to load" in line)]
+    return result
 
 
 def screenshot(browser, page, png, size="1400,1000", extra_hash=""):
@@ -74,6 +84,20 @@ def screenshot(browser, page, png, size="1400,1000", extra_hash=""):
         with open(png, "rb") as f:
             ok = f.read(8) == b"\x89PNG\r\n\x1a\n"
     return ok and os.path.getsize(png) > 20000
+
+
+def closed_loop_log(asvp, work):
+    """A short closed-loop episode, the same bytes every time (fixed seed, one thread)."""
+    out = os.path.join(work, "closed_loop")
+    cmd = [asvp, "closed-loop", "--out", out, "--seed", "3", "--runs", "1", "--threads", "1",
+           "--minutes", "0.5", "--vehicles", "25", "--quiet"]
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    log = os.path.join(out, "episode_seed3.jsonl")
+    if r.returncode != 0 or not os.path.exists(log):
+        print(" ".join(cmd))
+        print(r.stdout.decode()[-2000:] + r.stderr.decode()[-2000:])
+        return None
+    return log
 
 
 def view(asvp, log, out, cycle=None):
@@ -123,7 +147,7 @@ def settled_lane_changes(header, steps):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--asvp", required=True)
-    ap.add_argument("--log", required=True, help="closed-loop episode log")
+    ap.add_argument("--log", help="closed-loop episode log (default: made with asvp closed-loop)")
     ap.add_argument("--plan-input", required=True, help="snapshot for asvp plan --json")
     ap.add_argument("--work", required=True)
     a = ap.parse_args()
@@ -134,6 +158,11 @@ def main():
     os.makedirs(a.work, exist_ok=True)
 
     # ---------------------------------------------------------------- closed-loop log
+    if not a.log:
+        a.log = closed_loop_log(a.asvp, a.work)
+        check(a.log is not None, "asvp closed-loop wrote an episode log")
+        if a.log is None:
+            return 1
     print("closed-loop episode log: " + a.log)
     header, steps, cycles = read_log(a.log)
     # The cycle with the most voxels in its sequence + corridor (first of them), chosen here.
@@ -150,8 +179,11 @@ def main():
     check(r is not None, "the page ran its self-test")
     if r is not None:
         print("  self-test: " + json.dumps(r))
-        check(r["errors"] == [], "no console errors / exceptions: %s" % r["errors"])
+        check(r["errors"] == [], "no errors caught by the page: %s" % r["errors"])
+        check(r["console_errors"] == [], "no errors in chromium's console log: %s" % r["console_errors"])
         check(r["frame_after"] > r["frame_before"], "the replay advanced when played (%d -> %d)" % (r["frame_before"], r["frame_after"]))
+        check(r["paused"] and r["step_back_ok"] and r["step_fwd_ok"] and r["slider_ok"],
+              "pause, one step back / forward and the slider move the replay as asked")
         check(r["frames"] == len(steps), "frames %d == steps in the log %d" % (r["frames"], len(steps)))
         check(r["cycles"] == len(cycles), "cycles %d == cycles in the log %d" % (r["cycles"], len(cycles)))
         check(r["cycle"] == k, "the selected cycle is %d" % k)
@@ -185,7 +217,8 @@ def main():
     check(r is not None, "the plan page ran its self-test")
     if r is not None:
         print("  self-test: " + json.dumps(r))
-        check(r["errors"] == [], "no console errors / exceptions: %s" % r["errors"])
+        check(r["errors"] == [], "no errors caught by the page: %s" % r["errors"])
+        check(r["console_errors"] == [], "no errors in chromium's console log: %s" % r["console_errors"])
         check(r["frame_after"] > r["frame_before"], "the prediction replay advanced")
         check(r["voxels"] == voxels, "voxels drawn %d == voxels in the result %d" % (r["voxels"], voxels))
         check(r["sequence_outlined"] == len(chosen["sequence"]["voxels"]), "the chosen sequence outlined")

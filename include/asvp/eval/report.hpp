@@ -118,7 +118,8 @@ struct CycleView {
   std::string status = "success", behavior = "keep", message;
   bool fallback = false;
   int ego_lane = -1, target_lane = -1;
-  std::optional<double> plan_us;  ///< Planning time (wall) [us], when known.
+  std::optional<double> plan_us;  ///< Planning time (wall clock) [us], when known.
+  std::optional<double> cpu_us;   ///< Thread CPU time of the cycle [us], when known.
   // --- detail
   bool has_detail = false;        ///< Trajectory / voxels known for this cycle.
   double ego_s = 0.0, ego_d = 0.0; ///< Ego centre in the Frenet frame at the instant.
