@@ -43,10 +43,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND TARGET asvp_cli)
   add_subdirectory(cli)
 endif()
 
-# The viewer's browser test (skipped when chromium is not installed) and the fuzz corpora
-# replayed as regression tests.
-foreach(dir browser fuzz_regression)
-  if(ASVP_BUILD_WIP_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+# The viewer's browser test (skipped when chromium is not installed; scripts/install-deps.sh
+# installs it, so CI runs it).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/browser/CMakeLists.txt)
+  add_subdirectory(browser)
+endif()
+# The fuzz corpora replayed as regression tests.
+if(ASVP_BUILD_WIP_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regression/CMakeLists.txt)
+  add_subdirectory(fuzz_regression)
+endif()
