@@ -15,6 +15,7 @@
 #include <Eigen/Jacobi>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace asvp::detail {
@@ -44,21 +45,113 @@ constexpr double kOptimalityRel = 1e-6;
 
 QpSolution ActiveSetSolver::solve(const QpProblem& problem) {
   QpSolution out;
-  try {
-    if (!problem.check().empty()) {
-      out.status = QpStatus::kInvalidProblem;
-      return out;
+  (void)solve_into(problem, out);
+  return out;
+}
+
+namespace {
+
+/// A matrix with `rows` rows is usable with n columns; 0 x 0 stands for "no rows" (as
+/// QpProblem::check()).
+bool rows_fit(const Eigen::MatrixXd& m, Index n) {
+  return m.cols() == n || (m.rows() == 0 && m.cols() == 0);
+}
+
+/// The dimension checks of QpProblem::check().
+bool shape_ok(const QpProblem& p) {
+  const Index n = p.gradient.size();
+  return n > 0 && p.hessian.rows() == n && p.hessian.cols() == n && rows_fit(p.eq_matrix, n) &&
+         p.eq_rhs.size() == p.eq_matrix.rows() && rows_fit(p.in_matrix, n) &&
+         p.in_lower.size() == p.in_matrix.rows() && p.in_upper.size() == p.in_matrix.rows();
+}
+
+/// QpProblem::check()'s conditions on the vectors (g, b_eq, the bounds); its conditions on the
+/// matrices hold for a known structure, whose matrices are those of a checked problem.
+bool vectors_ok(const QpProblem& p) {
+  if (!p.gradient.allFinite() || !p.eq_rhs.allFinite()) {
+    return false;
+  }
+  for (Index i = 0; i < p.in_lower.size(); ++i) {
+    const double lo = p.in_lower(i);
+    const double up = p.in_upper(i);
+    if (std::isnan(lo) || std::isnan(up) || lo == kInf || up == -kInf || lo > up) {
+      return false;
     }
-    out.status = run(problem, out);
+  }
+  return true;
+}
+
+}  // namespace
+
+QpStatus ActiveSetSolver::solve_into(const QpProblem& problem, QpSolution& out) {
+  out.iterations = 0;
+  try {
+    Structure* known = nullptr;
+    bool valid = shape_ok(problem);
+    if (valid) {
+      bound_kinds(problem, kinds_);
+      known = reuse_structure ? find_structure(problem) : nullptr;
+      valid = known != nullptr ? vectors_ok(problem) : problem.check().empty();
+    }
+    out.status = valid ? run(problem, known, out) : QpStatus::kInvalidProblem;
     if (out.status != QpStatus::kSolved) {
       out.x.resize(0);
       out.objective = 0.0;
     }
   } catch (...) {
-    out = QpSolution{};
+    out.x.resize(0);
+    out.objective = 0.0;
+    out.iterations = 0;
     out.status = QpStatus::kNumericalError;
   }
-  return out;
+  return out.status;
+}
+
+void ActiveSetSolver::bound_kinds(const QpProblem& p, std::vector<unsigned char>& kinds) {
+  const Index rows = p.in_matrix.rows();
+  kinds.resize(static_cast<std::size_t>(rows));
+  for (Index i = 0; i < rows; ++i) {
+    const double lo = p.in_lower(i);
+    const double up = p.in_upper(i);
+    kinds[static_cast<std::size_t>(i)] = static_cast<unsigned char>(
+        (lo > -kInf ? 1 : 0) | (up < kInf ? 2 : 0) | (lo == up ? 4 : 0));
+  }
+}
+
+namespace {
+
+template <class M>
+bool same_bits(const M& a, const M& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         (a.size() == 0 ||
+          std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0);
+}
+
+}  // namespace
+
+ActiveSetSolver::Structure* ActiveSetSolver::find_structure(const QpProblem& p) {
+  for (std::size_t k = 0; k < structures_.size(); ++k) {
+    Structure& s = *structures_[k];
+    if (s.bound_kind == kinds_ && same_bits(s.hessian, p.hessian) &&
+        same_bits(s.eq_matrix, p.eq_matrix) && same_bits(s.in_matrix, p.in_matrix)) {
+      // Most recently used first (keeps the planner's working set).
+      std::rotate(structures_.begin(), structures_.begin() + static_cast<std::ptrdiff_t>(k),
+                  structures_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+      ++structure_reuses_;
+      return structures_.front().get();
+    }
+  }
+  return nullptr;
+}
+
+void ActiveSetSolver::fill_rhs(const QpProblem& p) {
+  const Index m = m_e_ + m_i_;
+  for (Index c = 0; c < m; ++c) {
+    const RhsSource& src = con_src_[static_cast<std::size_t>(c)];
+    const double b = src.side == 0 ? p.eq_rhs(src.row)
+                                   : (src.side == 1 ? p.in_lower(src.row) : p.in_upper(src.row));
+    con_rhs_(c) = con_sign_[static_cast<std::size_t>(c)] * b;
+  }
 }
 
 void ActiveSetSolver::load_constraints(const QpProblem& p) {
@@ -148,10 +241,12 @@ void ActiveSetSolver::load_constraints(const QpProblem& p) {
   con_inv_norm2_.resize(m);
   scan_.clear();
   Index c = 0;
-  auto append = [&](Index row, double sign, double b) {
+  con_src_.resize(static_cast<std::size_t>(m));
+  auto append = [&](Index row, double sign, double b, int side, Index source_row) {
     const auto cs = static_cast<std::size_t>(c);
     con_row_[cs] = static_cast<int>(row);
     con_sign_[cs] = sign;
+    con_src_[cs] = RhsSource{side, static_cast<int>(source_row)};
     con_rhs_(c) = sign * b;
     double n1 = 0.0;
     double n2 = 0.0;
@@ -167,11 +262,11 @@ void ActiveSetSolver::load_constraints(const QpProblem& p) {
   };
   // Equalities (the rows with lower == upper among them), then the inequalities.
   for (Index i = 0; i < m_eq_rows; ++i) {
-    append(i, 1.0, p.eq_rhs(i));
+    append(i, 1.0, p.eq_rhs(i), 0, i);
   }
   for (Index i = 0; i < m_in_rows; ++i) {
     if (p.in_lower(i) == p.in_upper(i)) {
-      append(m_eq_rows + i, 1.0, p.in_lower(i));
+      append(m_eq_rows + i, 1.0, p.in_lower(i), 1, i);
     }
   }
   for (Index i = 0; i < m_in_rows; ++i) {
@@ -180,8 +275,8 @@ void ActiveSetSolver::load_constraints(const QpProblem& p) {
     if (lo == up || (lo == -kInf && up == kInf)) {
       continue;
     }
-    const int c_lo = lo > -kInf ? append(m_eq_rows + i, 1.0, lo) : -1;
-    const int c_up = up < kInf ? append(m_eq_rows + i, -1.0, up) : -1;
+    const int c_lo = lo > -kInf ? append(m_eq_rows + i, 1.0, lo, 1, i) : -1;
+    const int c_up = up < kInf ? append(m_eq_rows + i, -1.0, up, 2, i) : -1;
     scan_.push_back({static_cast<int>(m_eq_rows + i), c_lo, c_up});
   }
   in_state_.assign(static_cast<std::size_t>(m_i), kInactive);
@@ -482,24 +577,81 @@ void ActiveSetSolver::drop_active(Index k) {
   q_ = q - 1;
 }
 
-QpStatus ActiveSetSolver::run(const QpProblem& p, QpSolution& out) {
+QpStatus ActiveSetSolver::run(const QpProblem& p, Structure* known, QpSolution& out) {
   const Index n = p.variables();
   n_ = n;
   out.iterations = 0;
   z_.resize(n);
   work_.resize(n);
 
-  if (!factorize(p.hessian)) {
-    return QpStatus::kNumericalError;
+  // ---- structure: known (restore) or new (factorise, load, remember).
+  Structure* record = nullptr;  // where the equality phase is recorded
+  if (known != nullptr) {
+    row_start_ = known->row_start;
+    row_index_ = known->row_index;
+    row_value_ = known->row_value;
+    m_e_ = known->m_e;
+    m_i_ = known->m_i;
+    con_row_ = known->con_row;
+    con_sign_ = known->con_sign;
+    con_src_ = known->con_src;
+    con_norm1_ = known->con_norm1;
+    con_inv_norm2_ = known->con_inv_norm2;
+    scan_ = known->scan;
+    con_rhs_.resize(m_e_ + m_i_);
+    fill_rhs(p);
+    in_state_.assign(static_cast<std::size_t>(m_i_), kInactive);
+    if (!known->equalities_known) {
+      j_ = known->j0;
+      col_lo_ = known->col_lo0;
+      col_hi_ = known->col_hi0;
+      record = known;
+    }
+  } else {
+    if (!factorize(p.hessian)) {
+      return QpStatus::kNumericalError;
+    }
+    load_constraints(p);
+    if (reuse_structure) {
+      std::unique_ptr<Structure> entry;
+      if (structures_.size() >= kStructureCache) {
+        entry = std::move(structures_.back());
+        structures_.pop_back();
+      } else {
+        entry = std::make_unique<Structure>();
+      }
+      Structure& s = *entry;
+      s.hessian = p.hessian;
+      s.eq_matrix = p.eq_matrix;
+      s.in_matrix = p.in_matrix;
+      s.bound_kind = kinds_;
+      s.row_start = row_start_;
+      s.row_index = row_index_;
+      s.row_value = row_value_;
+      s.m_e = m_e_;
+      s.m_i = m_i_;
+      s.con_row = con_row_;
+      s.con_sign = con_sign_;
+      s.con_src = con_src_;
+      s.con_norm1 = con_norm1_;
+      s.con_inv_norm2 = con_inv_norm2_;
+      s.scan = scan_;
+      s.j0 = j_;
+      s.col_lo0 = col_lo_;
+      s.col_hi0 = col_hi_;
+      s.equalities_known = false;
+      structures_.insert(structures_.begin(), std::move(entry));
+      known = structures_.front().get();
+      record = known;
+    }
   }
-  // Unconstrained minimiser -H^{-1} g = -J J' g.
-  z_.noalias() = j_.triangularView<Eigen::Upper>().transpose() * p.gradient;
-  x_.noalias() = j_.triangularView<Eigen::Upper>() * z_;
-  x_ = -x_;
-
-  load_constraints(p);
   const Index m_e = m_e_;
   const Index m_i = m_i_;
+  // Unconstrained minimiser -H^{-1} g = -J J' g (J = L^{-T} of the factorisation).
+  const Eigen::MatrixXd& j0 = known != nullptr ? known->j0 : j_;
+  z_.noalias() = j0.triangularView<Eigen::Upper>().transpose() * p.gradient;
+  x_.noalias() = j0.triangularView<Eigen::Upper>() * z_;
+  x_ = -x_;
 
   r_.resize(n, n);
   d_.resize(n);
@@ -520,38 +672,90 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, QpSolution& out) {
   };
 
   // ---- equalities: always a full step, never removed.
-  for (Index e = 0; e < m_e; ++e) {
-    const double s = dot_normal(e, x_) - con_rhs_(e);
-    const double ignore =
-        std::max(threshold(e, x_.lpNorm<Eigen::Infinity>()), kIgnoreFraction * feasibility_tolerance);
-    if (q_ >= n) {
-      if (std::abs(s) <= ignore) {
-        continue;
+  if (known != nullptr && known->equalities_known) {
+    // Replay: the recorded directions, the right-hand sides of this problem.
+    j_ = known->j_eq;
+    r_ = known->r_eq;
+    col_lo_ = known->col_lo_eq;
+    col_hi_ = known->col_hi_eq;
+    active_ = known->active_eq;
+    Index pos = 0;
+    for (Index e = 0; e < m_e; ++e) {
+      const EqualityStep& step = known->steps[static_cast<std::size_t>(e)];
+      const double s = dot_normal(e, x_) - con_rhs_(e);
+      if (!step.step) {
+        const double ignore = std::max(threshold(e, x_.lpNorm<Eigen::Infinity>()),
+                                       kIgnoreFraction * feasibility_tolerance);
+        if (std::abs(s) <= ignore) {
+          continue;
+        }
+        report_iterations();
+        return QpStatus::kInfeasible;
       }
-      report_iterations();
-      return QpStatus::kInfeasible;
-    }
-    compute_d(e);
-    const Index tail = n - q_;
-    const double d2sq = d_.tail(tail).squaredNorm();
-    if (!(d2sq > kDependentRel * kDependentRel * d_.squaredNorm())) {
-      // Dependent on the equalities already active (or a zero row): redundant or inconsistent.
-      if (std::abs(s) <= ignore) {
-        continue;
+      if (++iterations > limit) {
+        --iterations;
+        report_iterations();
+        return QpStatus::kMaxIterations;
       }
-      report_iterations();
-      return QpStatus::kInfeasible;
+      const double t = -s / step.d2sq;
+      x_.segment(step.z_lo, step.z_hi - step.z_lo).noalias() +=
+          t * known->step_z.col(pos).segment(step.z_lo, step.z_hi - step.z_lo);
+      u_(pos) = t;
+      ++pos;
     }
-    if (++iterations > limit) {
-      --iterations;
-      report_iterations();
-      return QpStatus::kMaxIterations;
+    q_ = pos;
+    q_eq_ = pos;
+  } else {
+    if (record != nullptr) {
+      record->steps.assign(static_cast<std::size_t>(m_e), EqualityStep{});
+      record->step_z.resize(n, std::max<Index>(1, std::min(m_e, n)));
     }
-    primal_direction();
-    const double t = -s / d2sq;
-    x_.segment(z_lo_, z_hi_ - z_lo_).noalias() += t * z_.segment(z_lo_, z_hi_ - z_lo_);
-    add_active(e, t);
-    ++q_eq_;
+    for (Index e = 0; e < m_e; ++e) {
+      const double s = dot_normal(e, x_) - con_rhs_(e);
+      const double ignore =
+          std::max(threshold(e, x_.lpNorm<Eigen::Infinity>()), kIgnoreFraction * feasibility_tolerance);
+      if (q_ >= n) {
+        if (std::abs(s) <= ignore) {
+          continue;
+        }
+        report_iterations();
+        return QpStatus::kInfeasible;
+      }
+      compute_d(e);
+      const Index tail = n - q_;
+      const double d2sq = d_.tail(tail).squaredNorm();
+      if (!(d2sq > kDependentRel * kDependentRel * d_.squaredNorm())) {
+        // Dependent on the equalities already active (or a zero row): redundant or inconsistent.
+        if (std::abs(s) <= ignore) {
+          continue;
+        }
+        report_iterations();
+        return QpStatus::kInfeasible;
+      }
+      if (++iterations > limit) {
+        --iterations;
+        report_iterations();
+        return QpStatus::kMaxIterations;
+      }
+      primal_direction();
+      const double t = -s / d2sq;
+      x_.segment(z_lo_, z_hi_ - z_lo_).noalias() += t * z_.segment(z_lo_, z_hi_ - z_lo_);
+      if (record != nullptr) {
+        record->steps[static_cast<std::size_t>(e)] = EqualityStep{true, d2sq, z_lo_, z_hi_};
+        record->step_z.col(q_) = z_;
+      }
+      add_active(e, t);
+      ++q_eq_;
+    }
+    if (record != nullptr) {
+      record->j_eq = j_;
+      record->r_eq = r_;
+      record->col_lo_eq = col_lo_;
+      record->col_hi_eq = col_hi_;
+      record->active_eq = active_;
+      record->q_eq = q_eq_;
+      record->equalities_known = true;
+    }
   }
 
   // ---- inequalities: the dual method.
@@ -704,12 +908,12 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, QpSolution& out) {
   if (!x_.allFinite()) {
     return QpStatus::kNumericalError;
   }
-  double violation = p.max_violation(x_);
+  double violation = max_violation(p);
   if (!(violation <= kIgnoreFraction * feasibility_tolerance)) {
     // Drift off the active constraints: re-anchor and keep the better point.
     work_ = x_;
     refine();
-    const double refined = p.max_violation(x_);
+    const double refined = max_violation(p);
     if (refined < violation) {
       violation = refined;
     } else {
@@ -722,9 +926,36 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, QpSolution& out) {
   if (!optimality_holds(p)) {
     return QpStatus::kNumericalError;
   }
-  out.x = x_;
-  out.objective = p.objective(x_);
+  out.x = x_;  // storage of out.x reused when the size matches
+  // QpProblem::objective(x_), without its temporary.
+  hx_.noalias() = p.hessian * x_;
+  out.objective = 0.5 * x_.dot(hx_) + p.gradient.dot(x_);
   return QpStatus::kSolved;
+}
+
+double ActiveSetSolver::max_violation(const QpProblem& p) {
+  // QpProblem::max_violation(x_) (same products, same order), into the solver's storage.
+  double worst = 0.0;
+  if (p.eq_matrix.rows() > 0) {
+    ax_eq_.noalias() = p.eq_matrix * x_;
+    for (Index i = 0; i < ax_eq_.size(); ++i) {
+      const double r = std::abs(ax_eq_(i) - p.eq_rhs(i));
+      if (std::isnan(r)) {
+        return kInf;
+      }
+      worst = std::max(worst, r);
+    }
+  }
+  if (p.in_matrix.rows() > 0) {
+    ax_in_.noalias() = p.in_matrix * x_;
+    for (Index i = 0; i < ax_in_.size(); ++i) {
+      if (std::isnan(ax_in_(i))) {
+        return kInf;
+      }
+      worst = std::max(worst, std::max(p.in_lower(i) - ax_in_(i), ax_in_(i) - p.in_upper(i)));
+    }
+  }
+  return worst;
 }
 
 std::unique_ptr<QpSolver> make_active_set_solver() {

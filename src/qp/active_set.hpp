@@ -18,19 +18,86 @@ namespace asvp::detail {
 /// constraint enters (one Householder reflection) or leaves (Givens rotations).
 /// Equalities are added first and never leave; a two-sided row is two one-sided constraints;
 /// a row with lower == upper is an equality.
+///
+/// Structure reuse: the factorisation of H, the sparse copy of the rows, the constraint list
+/// and the state after the equality phase (J, R, the equality steps) depend only on H, A_eq,
+/// A_in and which bounds are finite or equal -- not on g, b_eq or the bound values. The solver
+/// keeps them for the last kStructureCache distinct structures (compared bit for bit) and, for
+/// a known one, skips the factorisation and replays the equality phase: the same steps with the
+/// same stored directions, so the result is bit-identical to a solve by a fresh solver
+/// (tests/core/test_qp_backends.cpp, QpActiveSet.StructureReuseIsBitIdentical). The planner's
+/// axis QPs repeat a handful of structures (their matrices depend on the segment durations
+/// only), so most solves start at the inequality phase.
 class ActiveSetSolver final : public QpSolver {
 public:
   [[nodiscard]] QpSolution solve(const QpProblem& problem) override;
+  QpStatus solve_into(const QpProblem& problem, QpSolution& out) override;
   [[nodiscard]] const char* name() const override { return "active-set"; }
 
   /// Limit on the number of active-set changes (additions plus removals) of one solve;
   /// 0 = automatic (10 * (variables + one-sided constraints) + 100).
   int max_iterations = 0;
+  /// Reuse of known structures (see above); off = every solve factorises (for comparisons).
+  bool reuse_structure = true;
+
+  /// Distinct structures kept (least recently used dropped first).
+  static constexpr std::size_t kStructureCache = 8;
+  /// Solves so far that found their structure known (for tests and benchmarks).
+  [[nodiscard]] long structure_reuses() const { return structure_reuses_; }
 
 private:
   enum : unsigned char { kInactive = 0, kActive = 1, kIgnored = 2 };
 
-  QpStatus run(const QpProblem& problem, QpSolution& out);
+  /// One equality of the equality phase: either a step along the stored direction, or a
+  /// check only (dependent on the earlier ones: satisfied or the problem is infeasible).
+  struct EqualityStep {
+    bool step = false;
+    double d2sq = 0.0;  ///< |d2|^2 of the step
+    Eigen::Index z_lo = 0;
+    Eigen::Index z_hi = 0;
+  };
+  /// Where a constraint's right-hand side comes from: side 0 = eq_rhs, 1 = in_lower,
+  /// 2 = in_upper, of problem row `row`.
+  struct RhsSource {
+    int side = 0;
+    int row = 0;
+  };
+  /// Everything a structure determines (see the class comment).
+  struct Structure {
+    // The key.
+    Eigen::MatrixXd hessian, eq_matrix, in_matrix;
+    std::vector<unsigned char> bound_kind;
+    // Rows and constraints (load_constraints()).
+    std::vector<int> row_start, row_index;
+    std::vector<double> row_value;
+    Eigen::Index m_e = 0, m_i = 0;
+    std::vector<int> con_row;
+    std::vector<double> con_sign;
+    std::vector<RhsSource> con_src;
+    Eigen::VectorXd con_norm1, con_inv_norm2;
+    std::vector<std::array<int, 3>> scan;
+    // J = L^{-T} after factorize().
+    Eigen::MatrixXd j0;
+    std::vector<Eigen::Index> col_lo0, col_hi0;
+    // The equality phase, when it ran to its end.
+    bool equalities_known = false;
+    std::vector<EqualityStep> steps;
+    Eigen::MatrixXd step_z;  ///< the primal direction of step k in column k
+    Eigen::MatrixXd j_eq, r_eq;
+    std::vector<Eigen::Index> col_lo_eq, col_hi_eq, active_eq;
+    Eigen::Index q_eq = 0;
+  };
+
+  /// The solve of a valid problem; `known` = its cached structure or nullptr.
+  QpStatus run(const QpProblem& problem, Structure* known, QpSolution& out);
+  /// QpProblem::max_violation(x_) without temporaries.
+  [[nodiscard]] double max_violation(const QpProblem& problem);
+  /// The cached structure of `problem` (moved to the front), or nullptr.
+  Structure* find_structure(const QpProblem& problem);
+  /// Per inequality row: bit 0 lower finite, bit 1 upper finite, bit 2 lower == upper.
+  static void bound_kinds(const QpProblem& problem, std::vector<unsigned char>& kinds);
+  /// con_rhs_ from the problem's vectors through con_src_.
+  void fill_rhs(const QpProblem& problem);
   void load_constraints(const QpProblem& problem);
   /// Appends constraint `id` to the active set; d_ must hold J' a for its normal a. One
   /// Householder reflection of the trailing columns of J (columns with a zero entry of the
@@ -74,6 +141,7 @@ private:
   Eigen::Index m_i_ = 0;
   std::vector<int> con_row_;
   std::vector<double> con_sign_;
+  std::vector<RhsSource> con_src_;
   Eigen::VectorXd con_rhs_;     ///< b (sign included)
   Eigen::VectorXd con_norm1_;   ///< |a|_1 (round-off scale)
   Eigen::VectorXd con_inv_norm2_; ///< 1 / |a|_2 (0 for a zero row)
@@ -98,11 +166,16 @@ private:
   Eigen::VectorXd step_r_; ///< dual step direction R^{-1} d1 (inequality part)
   Eigen::VectorXd u_;  ///< multipliers of the active constraints, by position
   Eigen::VectorXd work_;
+  Eigen::VectorXd ax_eq_, ax_in_, hx_;  ///< products for max_violation() and the objective
   std::vector<Eigen::Index> active_;   ///< constraint id by position
   std::vector<unsigned char> in_state_; ///< kInactive / kActive / kIgnored per inequality
   Eigen::Index n_ = 0;
   Eigen::Index q_ = 0;        ///< number of active constraints
   Eigen::Index q_eq_ = 0;     ///< of which equalities (positions 0..q_eq_-1)
+  std::vector<unsigned char> kinds_;  ///< bound_kinds() of the problem being solved
+  /// Known structures, most recently used first.
+  std::vector<std::unique_ptr<Structure>> structures_;
+  long structure_reuses_ = 0;
 };
 
 /// The Goldfarb-Idnani backend.

@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@
 #include "asvp/verification.hpp"
 #include "bezier/curve_cache.hpp"
 #include "planner/fast_verification.hpp"
+#include "qp/active_set.hpp"
 #include "qp/axis_qp_builder.hpp"
 #include "scenes.hpp"
 
@@ -191,7 +193,12 @@ TEST(FastPath, PlanningCyclesAreBitIdenticalToTheReferenceCycle) {
   int compared = 0, successes = 0;
   for (const auto& [name, params] : variants()) {
     Planner planner(params);
-    auto solver = make_qp_solver(params.qp_backend);
+    // The reference solves every QP from scratch (no structure reuse, see qp/active_set.hpp);
+    // the planner's solver reuses factorisations and equality phases across QPs and cycles.
+    std::unique_ptr<QpSolver> solver = make_qp_solver(params.qp_backend);
+    if (auto* active_set = dynamic_cast<detail::ActiveSetSolver*>(solver.get())) {
+      active_set->reuse_structure = false;
+    }
     const std::vector<double> knots = params.effective_knots();
     for (std::size_t i = 0; i < inputs.size(); ++i) {
       const std::string where = name + " input " + std::to_string(i);

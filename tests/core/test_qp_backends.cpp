@@ -663,5 +663,99 @@ TEST(QpDeterminism, SameProblemSameBits) {
   }
 }
 
+// The same matrices and bound pattern with new vectors, as the planner's axis QPs change from
+// one cycle to the next: a new gradient (targets), and the feasible set moved by a constant
+// position offset (initial position and position bounds shifted; planner_like() has 18 rows per
+// segment, the first 6 on positions), so it stays non-empty.
+QpProblem new_vectors(const QpProblem& base, std::mt19937_64& rng) {
+  QpProblem q = base;
+  for (Index j = 0; j < q.gradient.size(); ++j) {
+    q.gradient(j) += uniform(rng, -5.0, 5.0);
+  }
+  const double offset = uniform(rng, -3.0, 3.0);
+  q.eq_rhs(0) += offset;
+  for (Index r = 0; r < q.in_lower.size(); ++r) {
+    if (r % 18 < 6) {
+      // Both sides: finite bounds stay finite, equal ones equal.
+      q.in_lower(r) += offset;
+      q.in_upper(r) += offset;
+    }
+  }
+  return q;
+}
+
+TEST(QpActiveSet, StructureReuseIsBitIdentical) {
+  std::mt19937_64 rng(31);
+  // Six structures (fewer than the cache holds), then twelve (more: entries get evicted and
+  // rebuilt), each solved again and again with new vectors, against a solver that never
+  // reuses and against a fresh solver.
+  for (const int structures : {6, 12}) {
+    std::vector<Planted> bases;
+    for (int b = 0; b < structures; ++b) {
+      bases.push_back(planner_like(rng, 2 + b % 6));
+    }
+    detail::ActiveSetSolver warm;
+    detail::ActiveSetSolver cold;
+    cold.reuse_structure = false;
+    int solved = 0;
+    int infeasible = 0;
+    for (int round = 0; round < 8; ++round) {
+      for (const Planted& base : bases) {
+        const QpProblem q = new_vectors(base.qp, rng);
+        QpSolution a;
+        (void)warm.solve_into(q, a);
+        const QpSolution b = cold.solve(q);
+        const QpSolution c = detail::ActiveSetSolver().solve(q);
+        const std::string where = std::to_string(structures) + " structures, round " +
+                                  std::to_string(round) + ", " + std::to_string(q.variables()) +
+                                  " variables";
+        ASSERT_EQ(a.status, b.status) << where;
+        ASSERT_EQ(a.status, c.status) << where;
+        EXPECT_EQ(a.iterations, b.iterations) << where;
+        EXPECT_EQ(a.iterations, c.iterations) << where;
+        EXPECT_TRUE(bit_identical(a.x, b.x)) << where;
+        EXPECT_TRUE(bit_identical(a.x, c.x)) << where;
+        EXPECT_EQ(std::memcmp(&a.objective, &b.objective, sizeof(double)), 0) << where;
+        solved += a.status == QpStatus::kSolved ? 1 : 0;
+        infeasible += a.status == QpStatus::kInfeasible ? 1 : 0;
+      }
+    }
+    // Most shifted problems stay feasible; the reuse must have happened.
+    EXPECT_GT(solved, 4 * structures) << structures;
+    if (structures <= static_cast<int>(detail::ActiveSetSolver::kStructureCache)) {
+      EXPECT_EQ(warm.structure_reuses(), 7 * structures);
+    } else {
+      EXPECT_EQ(warm.structure_reuses(), 0);  // cyclic access to more than the cache holds
+    }
+    EXPECT_EQ(cold.structure_reuses(), 0);
+    (void)infeasible;
+  }
+}
+
+TEST(QpActiveSet, SolveIntoEqualsSolveAndKeepsItsStorage) {
+  std::mt19937_64 rng(32);
+  const Planted base = planner_like(rng, 7);
+  detail::ActiveSetSolver solver;
+  QpSolution into;
+  ASSERT_EQ(solver.solve_into(base.qp, into), QpStatus::kSolved);
+  const double* storage = into.x.data();
+  for (int k = 0; k < 5; ++k) {
+    const QpProblem q = new_vectors(base.qp, rng);
+    const QpStatus status = solver.solve_into(q, into);
+    const QpSolution fresh = make_qp_solver(QpBackend::kActiveSet)->solve(q);
+    ASSERT_EQ(status, fresh.status);
+    ASSERT_EQ(into.status, fresh.status);
+    EXPECT_TRUE(bit_identical(into.x, fresh.x));
+    if (status == QpStatus::kSolved) {
+      EXPECT_EQ(into.x.data(), storage);
+    }
+  }
+  // The CLP backend through the interface's default.
+  auto clp = make_qp_solver(QpBackend::kClp);
+  QpSolution by_clp;
+  EXPECT_EQ(clp->solve_into(base.qp, by_clp), QpStatus::kSolved);
+  EXPECT_LE(base.qp.max_violation(by_clp.x), 1e-6);
+}
+
 }  // namespace
 }  // namespace asvp
