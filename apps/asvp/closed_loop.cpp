@@ -4,17 +4,22 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "asvp/data/methods.hpp"
 #include "asvp/eval/closed_loop.hpp"
 #include "commands.hpp"
 
@@ -64,10 +69,12 @@ void progress_loop(const std::atomic<long>& steps, long total, const std::atomic
   std::fflush(stderr);
 }
 
-int run_command(const ClosedLoopOptions& o) {
+// One method over the seeds; `runs_out` receives the runs. `table` = print the per-seed table.
+int run_method(const ClosedLoopOptions& o, const std::string& method, const std::string& out_dir,
+               bool table, std::vector<eval::RunOutput>& runs_out) {
   eval::ClosedLoopConfig config;
   config.minutes = o.minutes;
-  config.method = o.method;
+  config.method = method;
   const auto tracking = eval::parse_tracking(o.tracking);
   if (!tracking) {
     std::fprintf(stderr, "asvp closed-loop: unknown --tracking '%s'\n", o.tracking.c_str());
@@ -86,7 +93,7 @@ int run_command(const ClosedLoopOptions& o) {
   config.sim.collision_policy =
       o.continue_after_collision ? sim::CollisionPolicy::kContinue : sim::CollisionPolicy::kStop;
   if (!config.planner_params()) {
-    std::fprintf(stderr, "asvp closed-loop: unknown --method '%s'\n", o.method.c_str());
+    std::fprintf(stderr, "asvp closed-loop: unknown --method '%s'\n", method.c_str());
     return kExitBadInput;
   }
   if (o.runs < 1 || !(o.minutes >= 0.0)) {
@@ -98,9 +105,9 @@ int run_command(const ClosedLoopOptions& o) {
     return kExitBadInput;
   }
   try {
-    std::filesystem::create_directories(o.out);
+    std::filesystem::create_directories(out_dir);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "asvp closed-loop: cannot create %s: %s\n", o.out.c_str(), e.what());
+    std::fprintf(stderr, "asvp closed-loop: cannot create %s: %s\n", out_dir.c_str(), e.what());
     return kExitBadInput;
   }
 
@@ -114,7 +121,7 @@ int run_command(const ClosedLoopOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<eval::RunOutput> runs;
   try {
-    runs = eval::run_many(config, o.seed, o.runs, o.threads, {}, o.out, &steps);
+    runs = eval::run_many(config, o.seed, o.runs, o.threads, {}, out_dir, &steps);
   } catch (const std::exception& e) {
     stop = true;
     if (bar.joinable()) bar.join();
@@ -124,10 +131,11 @@ int run_command(const ClosedLoopOptions& o) {
   stop = true;
   if (bar.joinable()) bar.join();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  eval::write_outputs(o.out, config, runs);
+  eval::write_outputs(out_dir, config, runs);
+  runs_out = runs;
 
   int collisions = 0;
-  if (!o.quiet) {
+  if (table) {
     std::printf("%-6s %7s %5s %8s %9s %9s %6s %10s %10s %10s %11s\n", "seed", "minutes", "coll",
                 "failures", "fallbacks", "speed", "lanes", "median_ms", "p99_ms", "max_ms",
                 "cpu_med_ms");
@@ -135,7 +143,7 @@ int run_command(const ClosedLoopOptions& o) {
   for (const auto& r : runs) {
     const auto& m = r.metrics;
     collisions += static_cast<int>(m.collisions.size());
-    if (!o.quiet) {
+    if (table) {
       std::printf("%-6llu %7.2f %5zu %8d %9d %9.2f %6d %10.2f %10.2f %10.2f %11.2f\n",
                   static_cast<unsigned long long>(m.seed), m.simulated_s / 60.0, m.collisions.size(),
                   m.planning_failures, m.fallbacks, m.mean_speed, m.lane_changes,
@@ -147,11 +155,140 @@ int run_command(const ClosedLoopOptions& o) {
       }
     }
   }
-  if (!o.quiet) {
+  if (table) {
     std::printf("%d run(s) in %.1f s wall; see_behind = %s; results in %s/summary.json\n",
-                o.runs, wall, config.sim.see_behind ? "true" : "false", o.out.c_str());
+                o.runs, wall, config.sim.see_behind ? "true" : "false", out_dir.c_str());
   }
   return collisions > 0 ? kExitFailed : kExitOk;
+}
+
+// "a,b,c" -> {"a", "b", "c"} (find_methods has checked the list).
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', start);
+    items.push_back(list.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return items;
+}
+
+// Pooled figures of one method's runs, for the comparison table.
+struct MethodRow {
+  std::string name;
+  int runs = 0, collisions = 0, failures = 0, fallbacks = 0, lane_changes = 0;
+  double mean_speed = 0.0, risk = 0.0, rms_a_lon = 0.0, rms_j_lon = 0.0, rms_j_lat = 0.0;
+  double cpu_median_ms = 0.0, cpu_p99_ms = 0.0, cpu_max_ms = 0.0;
+};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v[i];
+}
+
+MethodRow pool(const std::string& name, const std::vector<eval::RunOutput>& runs) {
+  MethodRow row;
+  row.name = name;
+  row.runs = static_cast<int>(runs.size());
+  double distance = 0.0, time = 0.0;
+  std::vector<double> cpu;
+  for (const auto& r : runs) {
+    const auto& m = r.metrics;
+    row.collisions += static_cast<int>(m.collisions.size());
+    row.failures += m.planning_failures;
+    row.fallbacks += m.fallbacks;
+    row.lane_changes += m.lane_changes;
+    distance += m.distance;
+    time += m.simulated_s;
+    row.risk += m.risk * m.simulated_s;
+    row.rms_a_lon += m.a_lon.rms * m.a_lon.rms * m.simulated_s;
+    row.rms_j_lon += m.j_lon.rms * m.j_lon.rms * m.simulated_s;
+    row.rms_j_lat += m.j_lat.rms * m.j_lat.rms * m.simulated_s;
+    cpu.insert(cpu.end(), r.cycle_cpu_us.begin(), r.cycle_cpu_us.end());
+  }
+  if (time > 0.0) {
+    row.mean_speed = distance / time;
+    row.risk /= time;
+    row.rms_a_lon = std::sqrt(row.rms_a_lon / time);
+    row.rms_j_lon = std::sqrt(row.rms_j_lon / time);
+    row.rms_j_lat = std::sqrt(row.rms_j_lat / time);
+  }
+  row.cpu_median_ms = quantile(cpu, 0.5) / 1000.0;
+  row.cpu_p99_ms = quantile(cpu, 0.99) / 1000.0;
+  row.cpu_max_ms = quantile(cpu, 1.0) / 1000.0;
+  return row;
+}
+
+std::string comparison_markdown(const std::vector<MethodRow>& rows, const ClosedLoopOptions& o) {
+  std::string md = "| method | runs | collisions | failures | fallbacks | mean speed [m/s] | lane changes / run | risk | RMS a_lon [m/s^2] | RMS j_lon [m/s^3] | RMS j_lat [m/s^3] | CPU median / p99 / max [ms] |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  char line[512];
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line,
+                  "| %s | %d | %d | %d | %d | %.2f | %.1f | %.4f | %.3f | %.3f | %.3f | %.2f / %.2f / %.2f |\n",
+                  r.name.c_str(), r.runs, r.collisions, r.failures, r.fallbacks, r.mean_speed,
+                  r.runs > 0 ? static_cast<double>(r.lane_changes) / r.runs : 0.0, r.risk, r.rms_a_lon,
+                  r.rms_j_lon, r.rms_j_lat, r.cpu_median_ms, r.cpu_p99_ms, r.cpu_max_ms);
+    md += line;
+  }
+  std::snprintf(line, sizeof line,
+                "\nSeeds %llu..%llu, %.1f min each, density %.2f, %d vehicles, %d lanes, %s tracking, "
+                "sim %.0f Hz / plan %.0f Hz.\n",
+                static_cast<unsigned long long>(o.seed),
+                static_cast<unsigned long long>(o.seed + static_cast<std::uint64_t>(o.runs) - 1), o.minutes,
+                o.density, o.vehicles, o.lanes, o.tracking.c_str(), o.sim_hz, o.plan_hz);
+  md += line;
+  return md;
+}
+
+int run_command(const ClosedLoopOptions& o) {
+  const auto methods = data::find_methods(o.method);
+  if (!methods) {
+    std::fprintf(stderr, "asvp closed-loop: --method: %s\n", methods.error().message.c_str());
+    return kExitBadInput;
+  }
+  const std::vector<std::string> items = split_list(o.method);
+  if (items.size() == 1) {
+    std::vector<eval::RunOutput> runs;
+    return run_method(o, items.front(), o.out, !o.quiet, runs);
+  }
+  // Several methods: each over the same seeds into --out/<name>/, then one comparison.
+  std::vector<MethodRow> rows;
+  int status = kExitOk;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string& name = (*methods)[i].name;
+    if (!o.quiet) std::fprintf(stderr, "method %s\n", name.c_str());
+    std::vector<eval::RunOutput> runs;
+    const int rc = run_method(o, items[i], (std::filesystem::path(o.out) / name).string(), false, runs);
+    if (rc == kExitBadInput) return rc;
+    if (rc != kExitOk) status = rc;
+    rows.push_back(pool(name, runs));
+  }
+  const std::string md = comparison_markdown(rows, o);
+  std::string csv = "method,runs,collisions,planning_failures,fallbacks,mean_speed,lane_changes,risk,rms_a_lon,rms_j_lon,rms_j_lat,cpu_median_ms,cpu_p99_ms,cpu_max_ms\n";
+  for (const auto& r : rows) {
+    char line[512];
+    std::snprintf(line, sizeof line, "%s,%d,%d,%d,%d,%.6f,%d,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f\n",
+                  r.name.c_str(), r.runs, r.collisions, r.failures, r.fallbacks, r.mean_speed,
+                  r.lane_changes, r.risk, r.rms_a_lon, r.rms_j_lon, r.rms_j_lat, r.cpu_median_ms,
+                  r.cpu_p99_ms, r.cpu_max_ms);
+    csv += line;
+  }
+  try {
+    std::ofstream(std::filesystem::path(o.out) / "comparison.md") << md;
+    std::ofstream(std::filesystem::path(o.out) / "comparison.csv") << csv;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "asvp closed-loop: %s\n", e.what());
+    return kExitFailed;
+  }
+  if (!o.quiet) std::printf("%s", md.c_str());
+  return status;
 }
 
 }  // namespace
@@ -185,7 +322,9 @@ Runner register_closed_loop(CLI::App& app) {
   sub->add_option("--plan-hz", o->plan_hz, "Planning rate [Hz] (sim-hz / plan-hz an integer)")
       ->capture_default_str();
   sub->add_option("--method", o->method,
-                  "Planner method: a built-in name (see `asvp methods`) or a preset JSON file")
+                  "Planner method(s), comma-separated: built-in names (see `asvp methods`) or "
+                  "preset JSON files; several = each over the same seeds into --out/<name>/ and a "
+                  "comparison table (comparison.md, comparison.csv)")
       ->capture_default_str();
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--no-episode-log", o->no_episode_log, "Do not write episode_seed<N>.jsonl");

@@ -42,8 +42,6 @@ struct ParamError {
   std::string message; ///< Human-readable reason including the value.
 };
 
-/// All quantities of the planner. Defaults are the values of method-notes section 1.
-/// SI units throughout; s is longitudinal, d lateral (positive to the left).
 /// Longest planning horizon validate() accepts [s]: the voxels, the QP and the verification
 /// grow with it, and nothing in highway planning looks further ahead.
 inline constexpr double kMaxHorizon = 60.0;
@@ -51,6 +49,8 @@ inline constexpr double kMaxHorizon = 60.0;
 /// to it (a finer sampling only multiplies the work: vehicles move < 0.1 m per millisecond).
 inline constexpr double kMinVerificationDt = 1e-3;
 
+/// All quantities of the planner. Defaults are the values of method-notes section 1.
+/// SI units throughout; s is longitudinal, d lateral (positive to the left).
 struct PlannerParams {
   // --- time layers
   /// Time knots tau_0 = 0 < tau_1 < ... < tau_n = horizon [s]; n layers of non-decreasing length.

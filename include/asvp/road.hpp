@@ -22,13 +22,13 @@ struct Lane {
   [[nodiscard]] double width_at(std::size_t i) const;
 };
 
-/// A set of lanes. Lane indices (positions in `lanes`) are what inputs and results refer to.
 /// Largest |x| or |y| of a centre point Road::validate() accepts [m]: beyond, squared
 /// distances lose the centimetre (a local map frame is expected, not ECEF coordinates).
 inline constexpr double kMaxRoadCoordinate = 1e7;
 /// Sharpest turn between consecutive centre-line segments Road::validate() accepts [rad].
 inline constexpr double kMaxLaneTurn = 2.0943951023931953;  // 120 degrees
 
+/// A set of lanes. Lane indices (positions in `lanes`) are what inputs and results refer to.
 struct Road {
   std::vector<Lane> lanes; ///< All lanes; neighbours refer to indices in this vector.
 
