@@ -1,11 +1,11 @@
-# Robustness tools (ASVP_BUILD_FUZZERS=ON): the libFuzzer targets and the soak driver.
+# The libFuzzer targets (ASVP_BUILD_FUZZERS=ON; see docs/robustness.md).
 #
 #   CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DASVP_BUILD_FUZZERS=ON -DASVP_SANITIZE=ON
 #   scripts/fuzz.sh 300                # every target for 300 s
-#   scripts/soak.sh                    # >= 10 simulated hours of closed loop
 #
-# libFuzzer needs clang (Debian: clang, libclang-rt-14-dev). With another compiler only the
-# soak driver is built; the corpora are still replayed by tests/fuzz_regression.
+# libFuzzer needs clang (Debian: clang, libclang-rt-14-dev). With another compiler nothing is
+# built here; the corpora are still replayed by tests/fuzz_regression. The soak test is the
+# `asvp soak` subcommand (apps/asvp/soak.cpp, scripts/soak.sh).
 set(ASVP_FUZZ_TARGETS planner snapshot commonroad ngsim highd citysim i80_pairs params)
 
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -25,12 +25,5 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   endforeach()
 else()
   message(STATUS "asvp fuzz: libFuzzer targets need clang (CC=clang CXX=clang++); "
-                 "building only the soak driver")
-endif()
-
-# The soak driver: long closed-loop runs with RSS sampling, a cycle-time watchdog and
-# perception faults (scripts/soak.sh).
-if(TARGET asvp_eval)
-  add_executable(asvp_soak soak.cpp)
-  target_link_libraries(asvp_soak PRIVATE asvp_eval asvp_warnings)
+                 "no fuzz targets built (tests/fuzz_regression still replays the corpora)")
 endif()

@@ -3,13 +3,15 @@
 # each for a given time on a working copy of its seed corpus; prints executions, corpus size
 # and crashes per target and writes them to <build>/fuzz-summary.txt.
 #
-#   scripts/fuzz.sh [-B build-dir] [-j jobs] [--build-only] [--merge] [--max-len N] SECONDS [TARGET...]
+#   scripts/fuzz.sh [-B build-dir] [-j jobs] [--build-only | --no-build] [--merge] [--max-len N]
+#                   SECONDS [TARGET...]
 #
 #   SECONDS      run time per target (libFuzzer -max_total_time)
 #   TARGET       planner snapshot commonroad ngsim highd citysim i80_pairs params (default: all)
 #   -B DIR       build directory (default build/fuzz)
 #   -j N         parallel fuzzing jobs per target (libFuzzer -fork=N; default 1)
 #   --build-only configure and build, do not run
+#   --no-build   run the targets as built in the build directory (no rebuild)
 #   --merge      afterwards, minimise the working corpus into fuzz/corpus/<target> (-merge=1)
 #   --max-len N  largest generated input in bytes (default 4096)
 #
@@ -22,6 +24,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build="$here/build/fuzz"
 jobs=1
 build_only=0
+no_build=0
 merge=0
 max_len=4096
 all_targets=(planner snapshot commonroad ngsim highd citysim i80_pairs params)
@@ -31,9 +34,10 @@ while (($#)); do
     -B) build=$(realpath -m "$2"); shift 2 ;;
     -j) jobs=$2; shift 2 ;;
     --build-only) build_only=1; shift ;;
+    --no-build) no_build=1; shift ;;
     --merge) merge=1; shift ;;
     --max-len) max_len=$2; shift 2 ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) args+=("$1"); shift ;;
   esac
 done
@@ -58,8 +62,46 @@ if [[ ! -f "$build/CMakeCache.txt" ]]; then
 fi
 build_targets=()
 for t in "${targets[@]}"; do build_targets+=("asvp_fuzz_$t"); done
-cmake --build "$build" --target "${build_targets[@]}"
+((no_build)) || cmake --build "$build" --target "${build_targets[@]}"
 ((build_only)) && exit 0
+
+# Seeds generated at run time from the recorded data in ../shared/data (never copied into the
+# repository): the head of the I-80 pairs CSV, and the smallest US-101 CommonRoad scene cut to
+# its first obstacles (an XML document that still parses).
+shared="${ASVP_SHARED_DATA_DIR:-$here/../shared/data}"
+seed_from_shared() {  # target, working corpus
+  case "$1" in
+    i80_pairs)
+      local gz="$shared/ngsim-i80-car-following/i80_car_following.csv.gz"
+      [[ -f "$gz" ]] && { gzip -dc "$gz" | head -n 60 >"$2/shared_i80_head.csv" || true; }
+      ;;
+    commonroad)
+      local xml
+      xml=$(ls -S "$shared"/commonroad-us101/*.xml 2>/dev/null | tail -n 1 || true)
+      if [[ -n "$xml" ]]; then
+        # Every lanelet and the planning problem kept, with every 4th bound point; only the first
+        # two dynamic obstacles with their first 10 states (about 30 kB).
+        python3 - "$xml" "$2/shared_us101_small.xml" <<'PY' || true
+import re, sys
+text = open(sys.argv[1], encoding="utf-8").read()
+obstacles = list(re.finditer(r"<dynamicObstacle\b.*?</dynamicObstacle>", text, re.S))
+for m in reversed(obstacles[2:]):
+    text = text[:m.start()] + text[m.end():]
+def cut_states(m):
+    states = re.findall(r"<state>.*?</state>", m.group(2), re.S)
+    return m.group(1) + "\n".join(states[:10]) + m.group(3)
+text = re.sub(r"(<trajectory>)(.*?)(</trajectory>)", cut_states, text, flags=re.S)
+def thin(m):
+    points = re.findall(r"<point>.*?</point>", m.group(2), re.S)
+    kept = points[::4] + ([points[-1]] if (len(points) - 1) % 4 else [])
+    return m.group(1) + "\n".join(kept) + m.group(3)
+text = re.sub(r"(<(?:left|right)Bound>)(.*?)(<lineMarking|</(?:left|right)Bound>)", thin, text, flags=re.S)
+open(sys.argv[2], "w", encoding="utf-8").write(text)
+PY
+      fi
+      ;;
+  esac
+}
 
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
@@ -71,12 +113,15 @@ for t in "${targets[@]}"; do
   artifacts="$build/fuzz-artifacts/$t"
   mkdir -p "$work" "$artifacts"
   cp -n "$here/fuzz/corpus/$t"/* "$work/" 2>/dev/null || true
+  seed_from_shared "$t" "$work"
   log="$build/fuzz-$t.log"
   fork=()
   ((jobs > 1)) && fork=(-fork="$jobs" -ignore_crashes=1)
   set +e
+  len=$max_len
+  [[ -f "$work/shared_us101_small.xml" ]] && ((len < 32768)) && len=32768  # room for the shared seed
   "$build/fuzz/asvp_fuzz_$t" "$work" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
-    -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$artifacts/" "${fork[@]}" >"$log" 2>&1
+    -max_len="$len" -print_final_stats=1 -artifact_prefix="$artifacts/" "${fork[@]}" >"$log" 2>&1
   rc=$?
   set -e
   execs=$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -oE '[0-9]+$' | awk '{s+=$1} END {print s+0}')

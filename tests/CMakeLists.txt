@@ -25,7 +25,11 @@ asvp_add_test_suite(asvp_core_tests SOURCES ${CORE_TEST_SOURCES} LIBS asvp::asvp
 # Suites still being finished are opt-in until they pass under -Werror on a fresh machine.
 option(ASVP_BUILD_WIP_TESTS "Build the test suites that are still being finished" OFF)
 
-if(TARGET asvp_data AND ASVP_BUILD_WIP_TESTS)
+# Heap allocations of the planning loop: its own executable, since it replaces the global
+# allocation functions with counting ones (the whole-cycle check only with the WIP suites).
+add_subdirectory(alloc)
+
+if(TARGET asvp_data)
   file(GLOB DATA_TEST_SOURCES CONFIGURE_DEPENDS data/*.cpp)
   asvp_add_test_suite(asvp_data_tests SOURCES ${DATA_TEST_SOURCES} LIBS asvp_data)
 endif()
@@ -48,7 +52,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/browser/CMakeLists.txt)
   add_subdirectory(browser)
 endif()
-# The fuzz corpora replayed as regression tests.
-if(ASVP_BUILD_WIP_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regression/CMakeLists.txt)
+# The fuzz targets' corpora replayed as regression tests (g++ is enough; no libFuzzer).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regression/CMakeLists.txt)
   add_subdirectory(fuzz_regression)
 endif()

@@ -72,8 +72,65 @@ std::optional<std::string> SimConfig::validate() const {
   if (!non_negative(duration)) return "duration must be >= 0";
   if (!non_negative(perception_range)) return "perception_range must be >= 0";
   if (!non_negative(hidden_behind)) return "hidden_behind must be >= 0";
+  if (const auto error = faults.validate()) return "faults." + *error;
   return std::nullopt;
 }
+
+// ------------------------------------------------------------------ fault injection
+
+bool FaultInjection::active() const {
+  return position_noise > 0.0 || lateral_noise > 0.0 || speed_noise > 0.0 || heading_noise > 0.0 ||
+         drop_probability > 0.0 || cut_in_time >= 0.0 || brake_time >= 0.0;
+}
+
+std::optional<std::string> FaultInjection::validate() const {
+  const auto bad = [](const char* field, double value, const char* rule) {
+    return std::string(field) + " must be " + rule + " (got " + std::to_string(value) + ")";
+  };
+  const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (!non_negative(position_noise)) return bad("position_noise", position_noise, ">= 0");
+  if (!non_negative(lateral_noise)) return bad("lateral_noise", lateral_noise, ">= 0");
+  if (!non_negative(speed_noise)) return bad("speed_noise", speed_noise, ">= 0");
+  if (!non_negative(heading_noise)) return bad("heading_noise", heading_noise, ">= 0");
+  if (!(drop_probability >= 0.0 && drop_probability <= 1.0))
+    return bad("drop_probability", drop_probability, "in [0, 1]");
+  if (drop_cycles < 1) return bad("drop_cycles", drop_cycles, ">= 1");
+  if (!std::isfinite(cut_in_time)) return bad("cut_in_time", cut_in_time, "finite (< 0: never)");
+  if (!non_negative(cut_in_gap)) return bad("cut_in_gap", cut_in_gap, ">= 0");
+  if (!std::isfinite(cut_in_speed_offset)) return bad("cut_in_speed_offset", cut_in_speed_offset, "finite");
+  if (!std::isfinite(brake_time)) return bad("brake_time", brake_time, "finite (< 0: never)");
+  if (!(std::isfinite(brake_decel) && brake_decel > 0.0)) return bad("brake_decel", brake_decel, "> 0");
+  return std::nullopt;
+}
+
+namespace {
+
+// Counter-based draws of the perception faults: a pure function of (seed, time index,
+// vehicle id, channel), so a snapshot's faults do not depend on how many snapshots were taken.
+std::uint64_t splitmix(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+enum FaultChannel : std::uint64_t { kDrop = 1, kNoiseX = 2, kNoiseY = 4, kNoiseSpeed = 6, kNoiseHeading = 8 };
+
+double fault_uniform(std::uint64_t seed, long index, int id, std::uint64_t channel) {
+  std::uint64_t h = splitmix(seed);
+  h = splitmix(h ^ static_cast<std::uint64_t>(index));
+  h = splitmix(h ^ ((static_cast<std::uint64_t>(static_cast<std::uint32_t>(id)) << 8) | channel));
+  return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
+
+// Standard normal by Box-Muller from the channel's two uniforms.
+double fault_normal(std::uint64_t seed, long index, int id, std::uint64_t channel) {
+  const double u1 = fault_uniform(seed, index, id, channel);
+  const double u2 = fault_uniform(seed, index, id, channel + 1);
+  return std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+}  // namespace
 
 // ------------------------------------------------------------------ spawning
 
@@ -189,9 +246,90 @@ SimSnapshot Simulator::snapshot() const {
     if (!config_.see_behind && dx < -config_.hidden_behind) {
       continue;
     }
-    snap.agents.push_back(PerceivedVehicle{v.id, v.state, v.length, v.width, v.lane});
+    PerceivedVehicle seen;
+    if (perceived(v, seen)) {
+      snap.agents.push_back(seen);
+    }
   }
   return snap;
+}
+
+bool Simulator::perceived(const SimVehicle& v, PerceivedVehicle& out) const {
+  out = PerceivedVehicle{v.id, v.state, v.length, v.width, v.lane};
+  const FaultInjection& f = config_.faults;
+  if (f.drop_probability > 0.0) {
+    const long instant = step_ / config_.steps_per_plan();
+    for (long k = 0; k < f.drop_cycles && instant - k >= 0; ++k) {
+      if (fault_uniform(f.seed, instant - k, v.id, kDrop) < f.drop_probability) {
+        return false;
+      }
+    }
+  }
+  if (f.position_noise > 0.0 || f.lateral_noise > 0.0 || f.speed_noise > 0.0 || f.heading_noise > 0.0) {
+    out.state.x += f.position_noise * fault_normal(f.seed, step_, v.id, kNoiseX);
+    out.state.y += f.lateral_noise * fault_normal(f.seed, step_, v.id, kNoiseY);
+    out.state.speed = std::max(0.0, out.state.speed + f.speed_noise * fault_normal(f.seed, step_, v.id, kNoiseSpeed));
+    out.state.heading += f.heading_noise * fault_normal(f.seed, step_, v.id, kNoiseHeading);
+    out.lane = config_.nearest_lane(out.state.y);  // the lane as perceived
+  }
+  return true;
+}
+
+void Simulator::apply_scripted_faults() {
+  const FaultInjection& f = config_.faults;
+  const double now = time();
+  const SimVehicle& me = vehicles_.front();
+  if (!cut_in_done_ && f.cut_in_time >= 0.0 && now >= f.cut_in_time) {
+    cut_in_done_ = true;
+    SimVehicle v;
+    int max_id = 0;
+    for (const SimVehicle& other : vehicles_) max_id = std::max(max_id, other.id);
+    v.id = max_id + 1;
+    v.length = config_.vehicle_length;
+    v.width = config_.vehicle_width;
+    v.geometry = BicycleGeometry{config_.vehicle_length, 0.5 * config_.vehicle_length};
+    v.state.x = me.state.x + 0.5 * me.length + f.cut_in_gap + 0.5 * v.length;
+    v.state.speed = std::max(0.0, me.state.speed * std::cos(course(me.state)) + f.cut_in_speed_offset);
+    v.target_speed = v.state.speed;
+    v.delta = 0.5 * (config_.idm.delta_min + config_.idm.delta_max);
+    // A free neighbour lane: left first, then right; an occupied left lane when neither is free.
+    const auto free_at = [&](int lane) {
+      for (std::size_t j = 1; j < vehicles_.size(); ++j) {
+        const SimVehicle& o = vehicles_[j];
+        if (o.lane == lane && std::abs(o.state.x - v.state.x) < 0.5 * (o.length + v.length) + 2.0) return false;
+      }
+      return true;
+    };
+    int lane = me.lane;
+    const int left = me.lane + 1;
+    const int right = me.lane - 1;
+    if (left < config_.lanes && free_at(left)) lane = left;
+    else if (right >= 0 && free_at(right)) lane = right;
+    else if (left < config_.lanes) lane = left;
+    else if (right >= 0) lane = right;
+    v.lane = lane;
+    v.state.y = config_.lane_centre(lane);
+    v.target_lane = me.lane;
+    v.keep_target_lane = true;
+    vehicles_.push_back(v);  // appended: the contact pairs (indices) stay valid
+    fault_events_.cut_in_id = v.id;
+    fault_events_.cut_in_at = now;
+    fault_events_.cut_in_lane = lane;
+  }
+  if (!brake_done_ && f.brake_time >= 0.0 && now >= f.brake_time) {
+    brake_done_ = true;
+    const int leader = neighbours(0, vehicles_.front().lane).front;
+    if (leader < 0) {
+      fault_events_.brake_missed = true;
+    } else {
+      SimVehicle& l = vehicles_[static_cast<std::size_t>(leader)];
+      l.forced_decel = f.brake_decel;
+      l.target_lane = l.lane;
+      l.keep_target_lane = true;
+      fault_events_.braking_id = l.id;
+      fault_events_.braking_at = now;
+    }
+  }
 }
 
 void Simulator::command(EgoCommand command) {
@@ -315,6 +453,7 @@ double Simulator::npc_acceleration(int index) const {
 }
 
 void Simulator::step() {
+  apply_scripted_faults();
   const double h = dt();
   const std::size_t n = vehicles_.size();
   std::vector<int> previous_targets(n);
@@ -331,9 +470,15 @@ void Simulator::step() {
       accel[i] = -v.state.speed;  // 1/s proportional braking to a stop, wheels straight
       continue;
     }
-    decide_lane(static_cast<int>(i), previous_targets);
+    if (!v.keep_target_lane) {
+      decide_lane(static_cast<int>(i), previous_targets);
+    }
     steering[i] = lane_steering(v.state, config_.lane_centre(v.target_lane), v.geometry,
                                 config_.lateral);
+    if (v.forced_decel > 0.0) {
+      accel[i] = v.state.speed > 0.0 ? -v.forced_decel : 0.0;  // bicycle_step stops at zero
+      continue;
+    }
     accel[i] = npc_acceleration(static_cast<int>(i));
   }
 

@@ -31,6 +31,52 @@ enum class CollisionPolicy : int {
   kContinue = 1, ///< The collision is recorded and the run goes on (nobody is stopped by it).
 };
 
+/// Faults for robustness runs (docs/robustness.md): perception errors on what the ego sees and
+/// two scripted hazards in the traffic. Everything is off by default. A run with faults is still
+/// a pure function of the configuration: noise and drop-outs are drawn from (seed, planning
+/// instant, vehicle id) by a counter-based hash, not from a running generator, so calling
+/// snapshot() more or less often changes nothing.
+struct FaultInjection {
+  // --- perception (SimSnapshot::agents only; the ego's own state stays exact)
+  double position_noise = 0.0; ///< Std dev of the perceived x of other vehicles [m].
+  double lateral_noise = 0.0;  ///< Std dev of the perceived y [m].
+  double speed_noise = 0.0;    ///< Std dev of the perceived speed (clamped at 0) [m/s].
+  double heading_noise = 0.0;  ///< Std dev of the perceived heading [rad].
+  /// Chance, per vehicle and planning instant, that a drop-out starts: the vehicle is missing
+  /// from the snapshots of that instant and the next drop_cycles - 1 ones [-], in [0, 1].
+  double drop_probability = 0.0;
+  int drop_cycles = 3;         ///< Planning instants a drop-out lasts (>= 1).
+  std::uint64_t seed = 0;      ///< Seed of the noise and drop-out draws.
+
+  // --- scripted hazards
+  /// When a cut-in vehicle appears (< 0: never) [s]. It is placed in the lane left of the ego
+  /// (right when that does not exist or is occupied there; the ego lane on a one-lane road),
+  /// cut_in_gap ahead of the ego's front bumper, and steers into the ego lane at once; MOBIL
+  /// does not abort its lane change.
+  double cut_in_time = -1.0;
+  double cut_in_gap = 9.0;           ///< Ego front bumper to its rear bumper [m] (>= 0).
+  double cut_in_speed_offset = -2.0; ///< Its speed minus the ego's (clamped at 0) [m/s].
+  /// When the ego's leader (nearest vehicle ahead in the ego lane) starts braking (< 0: never)
+  /// [s]. It brakes at brake_decel to a stop and stays there; not clipped by idm.accel_limit.
+  double brake_time = -1.0;
+  double brake_decel = 6.0;    ///< [m/s^2] (> 0).
+
+  /// True when any fault is switched on.
+  [[nodiscard]] bool active() const;
+  /// First unusable field and why, or nullopt.
+  [[nodiscard]] std::optional<std::string> validate() const;
+};
+
+/// What the scripted hazards of FaultInjection did in a run.
+struct FaultEvents {
+  int cut_in_id = -1;        ///< Id of the cut-in vehicle, -1 = not (yet) placed.
+  double cut_in_at = 0.0;    ///< When it was placed [s].
+  int cut_in_lane = -1;      ///< Lane it was placed in.
+  int braking_id = -1;       ///< Id of the braking leader, -1 = none (yet, or no leader).
+  double braking_at = 0.0;   ///< When it started braking [s].
+  bool brake_missed = false; ///< brake_time passed without a leader in the ego lane.
+};
+
 /// Everything that defines a simulated run. Defaults: highway-env's highway scenario as the
 /// paper used it (4 lanes of 4 m, 50 vehicles, density 0.5, limit 20 m/s, ego at 15 m/s,
 /// 5 Hz simulation and planning, 480 s).
@@ -81,6 +127,7 @@ struct SimConfig {
 
   CollisionPolicy collision_policy = CollisionPolicy::kStop; ///< See CollisionPolicy.
   std::uint64_t seed = 0;      ///< Seed of spawning and of the per-vehicle behaviour draws.
+  FaultInjection faults;       ///< Perception faults and scripted hazards (off by default).
 
   /// Simulation steps per planning period (sim_hz / plan_hz, rounded).
   [[nodiscard]] int steps_per_plan() const;
@@ -109,6 +156,10 @@ struct SimVehicle {
   double delta = 4.0;          ///< IDM exponent [-].
   int decision_phase = 0;      ///< MOBIL decides at steps with (step + phase) % period == 0.
   bool crashed = false;        ///< Other vehicles that collided brake to a stop, steering 0.
+  /// > 0: brakes at this to a stop, ignoring the IDM (FaultInjection::brake_time) [m/s^2].
+  double forced_decel = 0.0;
+  /// True: keeps target_lane, no MOBIL decision or abort (FaultInjection's cut-in vehicle).
+  bool keep_target_lane = false;
 };
 
 /// The initial vehicles as highway-env places them, ego first (id 0). Draws from
@@ -125,7 +176,7 @@ struct SimVehicle {
 /// A vehicle as the ego perceives it.
 struct PerceivedVehicle {
   int id = 0;           ///< SimVehicle::id.
-  VehicleState state;   ///< Exact state (no noise).
+  VehicleState state;   ///< Exact state (noisy only with SimConfig::faults).
   double length = 5.0;  ///< [m]
   double width = 2.0;   ///< [m]
   int lane = 0;         ///< Nearest lane.
@@ -205,6 +256,8 @@ public:
   [[nodiscard]] const std::vector<CollisionEvent>& collisions() const { return collisions_; }
   /// Collisions involving the ego so far.
   [[nodiscard]] int ego_collisions() const { return ego_collisions_; }
+  /// What SimConfig::faults' scripted hazards did so far.
+  [[nodiscard]] const FaultEvents& fault_events() const { return fault_events_; }
 
 private:
   struct Neighbours {
@@ -217,6 +270,8 @@ private:
   void decide_lane(int index, const std::vector<int>& previous_targets);
   [[nodiscard]] double npc_acceleration(int index) const;
   void detect_collisions();
+  void apply_scripted_faults();  // places the cut-in vehicle, starts the leader braking
+  [[nodiscard]] bool perceived(const SimVehicle& v, PerceivedVehicle& out) const;  // faults applied
 
   SimConfig config_;
   std::vector<SimVehicle> vehicles_;
@@ -226,6 +281,9 @@ private:
   std::vector<CollisionEvent> collisions_;
   std::vector<std::pair<int, int>> contacts_;  // pairs (indices) overlapping after the last step
   int ego_collisions_ = 0;
+  FaultEvents fault_events_;
+  bool cut_in_done_ = false;
+  bool brake_done_ = false;
 };
 
 /// Drives `sim` until done(): at every planning instant the controller is asked, then the

@@ -1,0 +1,395 @@
+// `asvp soak`: long closed-loop runs of the planner in the highway simulator, checking that the
+// process stays healthy over hours of driving: resident memory sampled after every run (no
+// growth after warm-up), a cycle-time watchdog (thread CPU time of every planning cycle, and a
+// hang detector on wall time), and optional faults from the simulator's FaultInjection:
+// perception noise and drop-outs on every run, a late cut-in or a leader braking at 6 m/s^2 on
+// every third run (docs/robustness.md).
+//
+//   asvp soak --hours 10 --minutes 8 --densities 0.5,1,1.5
+//   asvp soak --hours 1 --faults noise,drop,cutin,brake --csv faults.csv
+//
+// Exit status 0 when every check passed (simulated time reached, no cycle above the CPU limit,
+// RSS growth within the limit, and without faults no ego collision), 1 otherwise, 2 for bad
+// arguments; a hang aborts the process.
+
+#include <time.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "asvp/eval/closed_loop.hpp"
+#include "asvp/sim/simulator.hpp"
+#include "commands.hpp"
+
+namespace asvp::cli {
+
+namespace {
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+/// A field of /proc/self/status in kB (VmRSS, VmHWM), -1 when unavailable.
+long proc_status_kb(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string prefix = std::string(key) + ":";
+  while (std::getline(in, line)) {
+    if (line.rfind(prefix, 0) == 0) return std::strtol(line.c_str() + prefix.size(), nullptr, 10);
+  }
+  return -1;
+}
+
+struct SoakOptions {
+  double hours = 10.0;          // simulated hours in total
+  double minutes = 8.0;         // simulated minutes per random run
+  std::vector<double> densities{0.5, 1.0, 1.5};
+  std::uint64_t first_seed = 1000;
+  std::string method = "asvp";
+  double max_cycle_ms = 20.0;   // thread CPU time per planning cycle
+  double hang_ms = 5000.0;      // wall time of one cycle that counts as a hang (abort)
+  double rss_growth_mb = 16.0;  // allowed growth of the RSS after the warm-up runs
+  int warmup_runs = 3;
+  std::vector<std::string> faults;  // noise, drop, cutin, brake
+  double noise_pos = 0.3;       // [m] longitudinal; lateral is a quarter of it
+  double noise_speed = 0.3;     // [m/s]
+  double noise_heading = 0.02;  // [rad]
+  double drop_probability = 0.03;
+  int drop_cycles = 3;
+  double event_time = 20.0;     // when the scripted cut-in / braking happens [s]
+  double event_minutes = 1.0;   // length of a scripted run [min]
+  std::string csv;
+};
+
+/// The planner controller with cycle timing and the hang watchdog's start mark around it.
+class TimedController final : public eval::CycleController {
+public:
+  TimedController(const eval::ClosedLoopConfig& config, const SoakOptions& options,
+                  std::atomic<std::int64_t>& cycle_start)
+      : inner_(*config.planner_params(), config), options_(options), cycle_start_(cycle_start) {}
+
+  sim::EgoCommand plan(const sim::SimSnapshot& snapshot, eval::CycleRecord& record, bool detail) override {
+    cycle_start_.store(steady_ns());
+    const double cpu0 = thread_cpu_ms();
+    const std::int64_t wall0 = steady_ns();
+    sim::EgoCommand command = inner_.plan(snapshot, record, detail);
+    const double cpu = thread_cpu_ms() - cpu0;
+    const double wall = static_cast<double>(steady_ns() - wall0) * 1e-6;
+    cycle_start_.store(0);
+    ++cycles;
+    max_cpu_ms = std::max(max_cpu_ms, cpu);
+    max_wall_ms = std::max(max_wall_ms, wall);
+    if (cpu > options_.max_cycle_ms) {
+      if (over_cpu == 0) {
+        first_over = "t = " + std::to_string(snapshot.time) + " s: " + std::to_string(cpu) + " ms CPU, " +
+                     record.status_name;
+      }
+      ++over_cpu;
+    }
+    if (wall > options_.max_cycle_ms) ++over_wall;
+    return command;
+  }
+
+  long cycles = 0;
+  long over_cpu = 0;
+  long over_wall = 0;
+  double max_cpu_ms = 0.0;
+  double max_wall_ms = 0.0;
+  std::string first_over;
+
+private:
+  eval::PlannerController inner_;
+  const SoakOptions& options_;
+  std::atomic<std::int64_t>& cycle_start_;
+};
+
+/// The fallback behaviour around a scripted event: cycles from the event on.
+struct EventSummary {
+  int cycles = 0;       // planning cycles from the event to the end of the run
+  int fallbacks = 0;    // of those, emergency trajectories
+  int failures = 0;     // of those, status != kSuccess
+  double first_fallback = -1.0;  // seconds after the event, -1 = none
+};
+
+EventSummary after_event(const eval::RunOutput& out, double event_at) {
+  EventSummary e;
+  for (const auto& c : out.cycles) {
+    if (c.time + 1e-9 < event_at) continue;
+    ++e.cycles;
+    if (c.fallback) {
+      ++e.fallbacks;
+      if (e.first_fallback < 0.0) e.first_fallback = c.time - event_at;
+    }
+    if (c.status_name != "success") ++e.failures;
+  }
+  return e;
+}
+
+int run_soak(const SoakOptions& o) {
+  bool noise = false, drop = false, cutin = false, brake = false;
+  for (const auto& f : o.faults) {
+    if (f == "noise") noise = true;
+    else if (f == "drop") drop = true;
+    else if (f == "cutin") cutin = true;
+    else if (f == "brake") brake = true;
+    else {
+      std::fprintf(stderr, "asvp soak: --faults: unknown fault '%s' (noise, drop, cutin, brake)\n", f.c_str());
+      return kExitBadInput;
+    }
+  }
+  if (!(o.hours > 0.0) || !std::isfinite(o.hours) || !(o.minutes > 0.0) || !std::isfinite(o.minutes)) {
+    std::fprintf(stderr, "asvp soak: --hours and --minutes must be > 0\n");
+    return kExitBadInput;
+  }
+  for (const double d : o.densities) {
+    if (!(d > 0.0) || !std::isfinite(d)) {
+      std::fprintf(stderr, "asvp soak: --densities: %g is not > 0\n", d);
+      return kExitBadInput;
+    }
+  }
+  if (o.densities.empty()) {
+    std::fprintf(stderr, "asvp soak: --densities is empty\n");
+    return kExitBadInput;
+  }
+  {
+    eval::ClosedLoopConfig probe;
+    probe.method = o.method;
+    if (!probe.planner_params()) {
+      std::fprintf(stderr, "asvp soak: unknown --method '%s'\n", o.method.c_str());
+      return kExitBadInput;
+    }
+  }
+
+  // The hang detector: a cycle running longer than hang_ms of wall time aborts the soak.
+  std::atomic<std::int64_t> cycle_start{0};
+  std::atomic<bool> stop{false};
+  std::thread watchdog([&] {
+    while (!stop.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      const std::int64_t start = cycle_start.load();
+      if (start != 0 && static_cast<double>(steady_ns() - start) * 1e-6 > o.hang_ms) {
+        std::fprintf(stderr, "asvp soak: HANG: a planning cycle exceeded %.0f ms wall\n", o.hang_ms);
+        std::fflush(stderr);
+        std::abort();
+      }
+    }
+  });
+
+  std::FILE* csv = o.csv.empty() ? nullptr : std::fopen(o.csv.c_str(), "w");
+  if (!o.csv.empty() && !csv) {
+    stop.store(true);
+    watchdog.join();
+    std::fprintf(stderr, "asvp soak: cannot write --csv %s\n", o.csv.c_str());
+    return kExitBadInput;
+  }
+  if (csv) {
+    std::fprintf(csv, "run,kind,seed,density,simulated_s,cycles,collisions,planning_failures,fallbacks,"
+                      "event_id,event_cycles,event_fallbacks,first_fallback_s,min_response_time_s,"
+                      "max_cpu_ms,max_wall_ms,cycles_over_cpu,cycles_over_wall,rss_kb,statuses\n");
+  }
+  std::printf("%4s %-6s %6s %7s %8s %6s %4s %5s %5s %6s %8s %7s %7s %5s %7s\n", "run", "kind", "seed", "density",
+              "sim_s", "cycles", "coll", "fail", "fallb", "ev_fb", "min_rt_s", "cpu_ms", "wall_ms", ">cpu",
+              "rss_MB");
+
+  const double target_s = o.hours * 3600.0;
+  double simulated = 0.0;
+  long cycles = 0, over_cpu = 0, over_wall = 0, collisions = 0, failures = 0, fallbacks = 0;
+  long event_runs = 0, event_collisions = 0, event_fallback_runs = 0, events_missed = 0;
+  double max_cpu = 0.0, max_wall = 0.0;
+  std::map<std::string, long> statuses;
+  std::vector<long> rss;
+  std::string first_over;
+  int run = 0;
+  const auto wall_start = std::chrono::steady_clock::now();
+  while (simulated < target_s) {
+    eval::ClosedLoopConfig config;
+    config.method = o.method;
+    config.minutes = o.minutes;
+    config.episode_log = false;
+    config.sim.density = o.densities[static_cast<std::size_t>(run) % o.densities.size()];
+    const std::uint64_t seed = o.first_seed + static_cast<std::uint64_t>(run);
+    sim::FaultInjection& f = config.sim.faults;
+    f.seed = seed;
+    if (noise) {
+      f.position_noise = o.noise_pos;
+      f.lateral_noise = 0.25 * o.noise_pos;
+      f.speed_noise = o.noise_speed;
+      f.heading_noise = o.noise_heading;
+    }
+    if (drop) {
+      f.drop_probability = o.drop_probability;
+      f.drop_cycles = o.drop_cycles;
+    }
+    // With scripted faults every third run is a short one with a cut-in or a braking leader.
+    std::string kind = "random";
+    if ((cutin || brake) && run % 3 == 2) {
+      kind = cutin && (!brake || (run / 3) % 2 == 0) ? "cutin" : "brake";
+      config.minutes = std::min(o.event_minutes, o.minutes);
+      (kind == "cutin" ? f.cut_in_time : f.brake_time) = o.event_time;
+    }
+    if (const auto error = config.sim_config(seed).validate()) {
+      stop.store(true);
+      watchdog.join();
+      if (csv) std::fclose(csv);
+      std::fprintf(stderr, "asvp soak: %s\n", error->c_str());
+      return kExitBadInput;
+    }
+    TimedController controller(config, o, cycle_start);
+    sim::Simulator simulator(config.sim_config(seed));
+    const eval::RunOutput out = eval::run_closed_loop(config, simulator, controller);
+    const auto& m = out.metrics;
+    const long rss_kb = proc_status_kb("VmRSS");
+    rss.push_back(rss_kb);
+    simulated += m.simulated_s;
+    cycles += controller.cycles;
+    over_cpu += controller.over_cpu;
+    over_wall += controller.over_wall;
+    if (first_over.empty() && !controller.first_over.empty()) {
+      first_over = "run " + std::to_string(run) + " (seed " + std::to_string(seed) + "), " + controller.first_over;
+    }
+    max_cpu = std::max(max_cpu, controller.max_cpu_ms);
+    max_wall = std::max(max_wall, controller.max_wall_ms);
+    collisions += static_cast<long>(m.collisions.size());
+    failures += m.planning_failures;
+    fallbacks += m.fallbacks;
+    std::string status_list;
+    for (const auto& [name, n] : m.statuses) {
+      statuses[name] += n;
+      status_list += (status_list.empty() ? "" : ";") + name + "=" + std::to_string(n);
+    }
+    const sim::FaultEvents& ev = simulator.fault_events();
+    int event_id = -1;
+    EventSummary es;
+    if (kind != "random") {
+      event_id = kind == "cutin" ? ev.cut_in_id : ev.braking_id;
+      const double at = kind == "cutin" ? ev.cut_in_at : ev.braking_at;
+      if (event_id >= 0) {
+        es = after_event(out, at);
+        ++event_runs;
+        event_collisions += static_cast<long>(m.collisions.size());
+        if (es.fallbacks > 0) ++event_fallback_runs;
+      } else {
+        ++events_missed;  // no leader to brake, or the run ended before the event
+      }
+    }
+    const double min_rt = std::isfinite(m.min_response_time) ? m.min_response_time : -1.0;
+    std::printf("%4d %-6s %6llu %7.2f %8.1f %6ld %4zu %5d %5d %6d %8.2f %7.2f %7.2f %5ld %7.1f\n", run,
+                kind.c_str(), static_cast<unsigned long long>(seed), config.sim.density, m.simulated_s,
+                controller.cycles, m.collisions.size(), m.planning_failures, m.fallbacks, es.fallbacks, min_rt,
+                controller.max_cpu_ms, controller.max_wall_ms, controller.over_cpu,
+                static_cast<double>(rss_kb) / 1024.0);
+    for (const auto& c : m.collisions) {
+      std::printf("     collision at t = %.1f s with vehicle %d (ego v = %.2f m/s)%s\n", c.time, c.other, c.ego_speed,
+                  c.other == event_id ? " [the scripted vehicle]" : "");
+    }
+    std::fflush(stdout);
+    if (csv) {
+      std::fprintf(csv, "%d,%s,%llu,%g,%.3f,%ld,%zu,%d,%d,%d,%d,%d,%.1f,%.3f,%.3f,%.3f,%ld,%ld,%ld,%s\n", run,
+                   kind.c_str(), static_cast<unsigned long long>(seed), config.sim.density, m.simulated_s,
+                   controller.cycles, m.collisions.size(), m.planning_failures, m.fallbacks, event_id, es.cycles,
+                   es.fallbacks, es.first_fallback, min_rt, controller.max_cpu_ms, controller.max_wall_ms,
+                   controller.over_cpu, controller.over_wall, rss_kb, status_list.c_str());
+      std::fflush(csv);
+    }
+    ++run;
+  }
+  stop.store(true);
+  watchdog.join();
+  if (csv) std::fclose(csv);
+
+  // RSS: the largest sample of the warm-up window against the largest of the last third.
+  const std::size_t warm = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, o.warmup_runs)), rss.size());
+  const long base = *std::max_element(rss.begin(), rss.begin() + static_cast<long>(warm));
+  const std::size_t tail_from = std::max(warm, rss.size() - rss.size() / 3);
+  const long late =
+      tail_from < rss.size() ? *std::max_element(rss.begin() + static_cast<long>(tail_from), rss.end()) : base;
+  const double growth_mb = static_cast<double>(late - base) / 1024.0;
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  std::printf("\nsoak: %d runs, %.2f simulated hours, %ld planning cycles, %.0f s wall\n", run, simulated / 3600.0,
+              cycles, wall_s);
+  std::printf("soak: ego collisions %ld, planning failures %ld, fallbacks %ld\n", collisions, failures, fallbacks);
+  std::printf("soak: statuses:");
+  for (const auto& [name, n] : statuses) std::printf(" %s=%ld", name.c_str(), n);
+  std::printf("\n");
+  if (cutin || brake) {
+    std::printf("soak: scripted events %ld (+%ld without a vehicle to brake): %ld with an ego collision, "
+                "%ld with a fallback after the event\n",
+                event_runs, events_missed, event_collisions, event_fallback_runs);
+  }
+  std::printf("soak: cycle time max %.2f ms CPU, %.2f ms wall; cycles above %.0f ms: %ld CPU, %ld wall\n", max_cpu,
+              max_wall, o.max_cycle_ms, over_cpu, over_wall);
+  if (!first_over.empty()) std::printf("soak: first cycle above the CPU limit: %s\n", first_over.c_str());
+  std::printf("soak: RSS after warm-up %.1f MB, late max %.1f MB, growth %.1f MB (limit %.1f), peak VmHWM %.1f MB\n",
+              static_cast<double>(base) / 1024.0, static_cast<double>(late) / 1024.0, growth_mb, o.rss_growth_mb,
+              static_cast<double>(proc_status_kb("VmHWM")) / 1024.0);
+  const bool time_ok = simulated >= target_s;
+  const bool cpu_ok = over_cpu == 0;
+  const bool rss_ok = growth_mb <= o.rss_growth_mb;
+  // Without faults the planner is expected not to collide; with faults collisions are reported.
+  const bool safe = !o.faults.empty() || collisions == 0;
+  std::printf("soak: simulated time %s, watchdog %s, memory %s, collisions %s\n", time_ok ? "PASS" : "FAIL",
+              cpu_ok ? "PASS" : "FAIL", rss_ok ? "PASS" : "FAIL",
+              o.faults.empty() ? (safe ? "PASS" : "FAIL") : "reported");
+  return time_ok && cpu_ok && rss_ok && safe ? kExitOk : kExitFailed;
+}
+
+}  // namespace
+
+Runner register_soak(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand(
+      "soak",
+      "Long closed-loop runs with memory and cycle-time checks, optionally with perception faults "
+      "and scripted hazards; exit status 1 when a check fails");
+  auto o = std::make_shared<SoakOptions>();
+  sub->add_option("--hours", o->hours, "Simulated hours in total")->capture_default_str();
+  sub->add_option("--minutes", o->minutes, "Simulated minutes per run")->capture_default_str();
+  sub->add_option("--densities", o->densities, "Traffic densities, cycled over the runs")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--first-seed", o->first_seed, "Seed of the first run (then +1 per run)")->capture_default_str();
+  sub->add_option("--method", o->method, "Planner method")->capture_default_str();
+  sub->add_option("--max-cycle-ms", o->max_cycle_ms, "Watchdog: thread CPU time per planning cycle [ms]")
+      ->capture_default_str();
+  sub->add_option("--hang-ms", o->hang_ms, "Abort when one cycle runs this long (wall) [ms]")->capture_default_str();
+  sub->add_option("--rss-growth-mb", o->rss_growth_mb, "Allowed RSS growth after the warm-up runs [MB]")
+      ->capture_default_str();
+  sub->add_option("--warmup-runs", o->warmup_runs, "Runs before the RSS baseline")->capture_default_str();
+  sub->add_option("--faults", o->faults, "Faults: noise, drop, cutin, brake (comma-separated)")->delimiter(',');
+  sub->add_option("--noise-pos", o->noise_pos, "Std dev of perceived x [m] (y: a quarter)")->capture_default_str();
+  sub->add_option("--noise-speed", o->noise_speed, "Std dev of perceived speed [m/s]")->capture_default_str();
+  sub->add_option("--noise-heading", o->noise_heading, "Std dev of perceived heading [rad]")->capture_default_str();
+  sub->add_option("--drop-probability", o->drop_probability, "Chance per agent and cycle that a drop-out starts")
+      ->capture_default_str();
+  sub->add_option("--drop-cycles", o->drop_cycles, "Cycles a drop-out lasts")->capture_default_str();
+  sub->add_option("--event-time", o->event_time, "When the scripted cut-in / braking happens [s]")
+      ->capture_default_str();
+  sub->add_option("--event-minutes", o->event_minutes, "Simulated minutes of a scripted run")->capture_default_str();
+  sub->add_option("--csv", o->csv, "Per-run rows to this file");
+  return [o] { return run_soak(*o); };
+}
+
+ASVP_CLI_COMMAND(soak, 90, register_soak)
+
+}  // namespace asvp::cli
