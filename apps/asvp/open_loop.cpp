@@ -158,10 +158,20 @@ int load_scenes(const OpenLoopOptions& o, std::vector<eval::ReplayScene>& scenes
   return kExitOk;
 }
 
-void progress_loop(const std::atomic<long>& done, long total, const std::atomic<bool>& stop) {
+void progress_loop(const std::atomic<long>& done, long total, const std::atomic<bool>& stop, bool tty) {
   const auto start = std::chrono::steady_clock::now();
+  long next_line = 0;  // without a terminal: one line per tenth of the cases (logs stay short)
   while (!stop.load()) {
     const long d = done.load();
+    if (!tty) {
+      if (d >= next_line && d < total) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::fprintf(stderr, "open-loop: %ld/%ld cases, %.0f s\n", d, total, elapsed);
+        next_line = d + std::max(1L, total / 10);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+      continue;
+    }
     const double share = total > 0 ? static_cast<double>(d) / static_cast<double>(total) : 1.0;
     const int width = 40;
     std::string bar(static_cast<std::size_t>(share * width), '#');
@@ -171,7 +181,7 @@ void progress_loop(const std::atomic<long>& done, long total, const std::atomic<
     std::fflush(stderr);
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
   }
-  std::fprintf(stderr, "\r%*s\r", 70, "");
+  if (tty) std::fprintf(stderr, "\r%*s\r", 70, "");
   std::fflush(stderr);
 }
 
@@ -235,7 +245,8 @@ int run_command(const OpenLoopOptions& o) {
   std::atomic<bool> stop{false};
   const long total = static_cast<long>(cases.size() * o.methods.size());
   std::thread bar;
-  if (!o.quiet && isatty(fileno(stderr))) bar = std::thread(progress_loop, std::cref(done), total, std::cref(stop));
+  if (!o.quiet)
+    bar = std::thread(progress_loop, std::cref(done), total, std::cref(stop), isatty(fileno(stderr)) != 0);
   const auto start = std::chrono::steady_clock::now();
   const auto results = eval::run_open_loop(scenes, cases, o.methods, config, o.threads, &done);
   stop = true;
@@ -262,9 +273,15 @@ int run_command(const OpenLoopOptions& o) {
     std::printf("Open-loop replay: %zu scene(s), %d eligible cases (%d LK, %d LC), %zu run (%d LK, %d LC), seed %llu\n",
                 scenes.size(), lk_all + lc_all, lk_all, lc_all, cases.size(), lk, lc,
                 static_cast<unsigned long long>(o.seed));
-    std::printf("window %.1f s (%d case(s) with it; the others use their scene's whole length), stride %.1f s, "
-                "tracking %s, 5 Hz\n\n",
-                config.window, full, config.stride, eval::to_string(config.tracking));
+    if (car_following) {
+      std::printf("car-following replay: one case per pair over its whole duration, ego = follower, tracking %s, "
+                  "5 Hz\n\n",
+                  eval::to_string(config.tracking));
+    } else {
+      std::printf("window %.1f s (%d case(s) with it; the others use their scene's whole length), stride %.1f s, "
+                  "tracking %s, 5 Hz\n\n",
+                  config.window, full, config.stride, eval::to_string(config.tracking));
+    }
     std::printf("%s\n", eval::table_text(rows).c_str());
     std::printf("%-8s %-3s %5s %5s %8s %8s %11s %11s %11s %11s\n", "method", "man", "cases", "coll", "planfail", "missed",
                 "acc rms", "acc max", "jerk rms", "jerk max");

@@ -35,6 +35,13 @@ if(ASVP_PYTHON3)
             --scene USA_US101-1_1_T-1.xml -- --ego-vehicle 484 --step 10)
   set_tests_properties(cli.plan_commonroad_vehicle_ego PROPERTIES SKIP_RETURN_CODE 77)
 
+  # `asvp open-loop` on two short shipped scenes, one case per maneuver (skipped without the data).
+  add_test(NAME cli.open_loop.two_scenes
+    COMMAND ${ASVP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_open_loop.py --asvp ${ASVP_CLI}
+            --data-dir ${ASVP_SHARED_DATA_DIR}/commonroad-us101 --out ${CMAKE_CURRENT_BINARY_DIR}/open_loop_smoke
+            USA_US101-1_1_T-1.xml USA_US101-29_1_T-1.xml)
+  set_tests_properties(cli.open_loop.two_scenes PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
   # Unusable input: exit status exactly 2 with the reason on stderr.
   set(FIX ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
   add_test(NAME cli.exit2.malformed_json

@@ -1,0 +1,87 @@
+#!/usr/bin/env python3
+"""Smoke check of `asvp open-loop` on shipped CommonRoad scenes.
+
+Runs the command on the given scenes with one case per maneuver, then checks what a user relies
+on: exit status 0, table.csv with the named columns and a row per (method, maneuver) including
+the human driver, rates within 0-1, one cases.csv line per case, one case JSON per case, and
+the printed table. Exits 77 (CTest: skipped) when the shared data is absent.
+Standard library only.
+"""
+import argparse
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+
+def fail(msg):
+    print("FAIL: " + msg)
+    sys.exit(1)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--asvp", required=True)
+    ap.add_argument("--data-dir", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("scenes", nargs="+")
+    a = ap.parse_args()
+    paths = [os.path.join(a.data_dir, s) for s in a.scenes]
+    missing = [p for p in paths if not os.path.exists(p)]
+    if missing:
+        print("skipped: shared data not found: " + ", ".join(missing))
+        sys.exit(77)
+    shutil.rmtree(a.out, ignore_errors=True)
+    cmd = [a.asvp, "open-loop", "--data", *paths, "--cases", "1", "--seed", "3", "--threads", "2", "--out", a.out]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    if p.returncode != 0:
+        fail("exit status %d\nstdout:\n%s\nstderr:\n%s" % (p.returncode, p.stdout, p.stderr))
+    if "Lane keeping" not in p.stdout or "Human" not in p.stdout:
+        fail("the printed table lacks 'Lane keeping' / 'Human':\n" + p.stdout)
+
+    with open(os.path.join(a.out, "table.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    for col in ("method", "maneuver", "cases", "success", "failure", "risk", "efficiency"):
+        if not rows or col not in rows[0]:
+            fail("table.csv lacks column %s" % col)
+    keys = {(r["method"], r["maneuver"]) for r in rows}
+    for k in (("asvp", "LK"), ("human", "LK")):
+        if k not in keys:
+            fail("table.csv has no row %s" % (k,))
+    for r in rows:
+        if r["maneuver"] not in ("LK", "LC"):
+            fail("maneuver %r" % r["maneuver"])
+        for col in ("success", "failure", "risk"):
+            if r[col] == "":
+                continue  # the human row has no success / failure
+            v = float(r[col])
+            if not 0.0 <= v <= 1.0:
+                fail("%s %s %s = %s not in 0-1" % (r["method"], r["maneuver"], col, r[col]))
+        if not float(r["efficiency"]) > 0.0:
+            fail("%s %s efficiency %s" % (r["method"], r["maneuver"], r["efficiency"]))
+        if r["method"] == "asvp" and r["success"] != "" and r["failure"] != "":
+            if float(r["success"]) + float(r["failure"]) > 1.0 + 1e-9:
+                fail("success + failure > 1 in %s %s" % (r["method"], r["maneuver"]))
+    n_cases = sum(int(r["cases"]) for r in rows if r["method"] == "asvp")
+    if n_cases < 1 or n_cases > 2:
+        fail("expected 1-2 cases (one per maneuver), table.csv counts %d" % n_cases)
+
+    with open(os.path.join(a.out, "cases.csv"), newline="") as f:
+        cases = list(csv.DictReader(f))
+    if len(cases) != n_cases:
+        fail("cases.csv has %d lines for %d cases" % (len(cases), n_cases))
+    jsons = sorted(os.listdir(os.path.join(a.out, "cases")))
+    if len(jsons) != n_cases:
+        fail("cases/ holds %d files for %d cases" % (len(jsons), n_cases))
+    for name in jsons:
+        with open(os.path.join(a.out, "cases", name)) as f:
+            doc = json.load(f)
+        if not isinstance(doc, dict) or not doc:
+            fail("cases/%s is not a JSON object" % name)
+    print("ok: %d case(s), %d table rows" % (n_cases, len(rows)))
+
+
+if __name__ == "__main__":
+    main()
