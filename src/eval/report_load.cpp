@@ -764,7 +764,10 @@ Episode parse_episode(std::string_view text_in, const std::string& name, const L
     fail(name, std::string("neither an episode log nor JSON: ") + ex.what());
   }
   if (!j.is_object()) fail(name, "not a JSON object");
-  if (j.contains("error") && !j.contains("status")) fail(name, "the file records an error: " + text(j, "error"));
+  // A file that records an error instead of a result ("error": "text"); an open-loop case has
+  // "error": null when it ran.
+  if (const std::string error = text(j, "error"); !error.empty() && !j.contains("status"))
+    fail(name, "the file records an error: " + error);
   Episode e;
   if (j.contains("scene") && j.contains("status")) {
     e = parse_plan(j, name, options);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -222,7 +223,9 @@ TEST(ReportHtml, SelfContainedAndSafe) {
   ASSERT_NE(a, std::string::npos);
   const std::size_t b = html.find("</script>", a);
   const std::string data = html.substr(a + open.size(), b - a - open.size());
-  EXPECT_NO_THROW((void)Json::parse(data));
+  Json parsed;
+  EXPECT_NO_THROW(parsed = Json::parse(data));
+  EXPECT_TRUE(parsed.is_object());
   EXPECT_EQ(data.find("</"), std::string::npos);
   EXPECT_EQ(html, report_html(parse_episode(kMiniLog, "mini.jsonl", no_csv())));  // deterministic
 }
@@ -239,6 +242,116 @@ TEST(ReportHtml, MessagesAreEscaped) {
   bool found = false;
   for (const Json& m : j["cycles"]["messages"]) found = found || m == "</script><b>x</b> & \"q\"";
   EXPECT_TRUE(found);
+}
+
+TEST(ReportData, TrajectoryColumnsAndTheReferenceLine) {
+  const Episode e = parse_episode(kMiniLog, "mini.jsonl", no_csv());
+  const Json d = Json::parse(report_data_json(e))["details"][0];
+  ASSERT_EQ(d["traj"].size(), 9u);
+  // The logged samples are every 0.2 s from 0: the time column in its short form.
+  EXPECT_EQ(d["traj"][0], "=200");
+  // The page puts the samples into the world with the straight reference line: x = x0 +
+  // (s0 + s) cos h - d sin h, y = y0 + (s0 + s) sin h + d cos h. That must give back the logged
+  // x, y (100, 103, 106 m; y 4 m).
+  const double x0 = d["ref"][0].get<double>(), y0 = d["ref"][1].get<double>(), h = d["ref"][2].get<double>();
+  const double s0 = d["s0"].get<double>();
+  const auto s = ints(d["traj"][1].get<std::string>(), true);
+  const auto dd = ints(d["traj"][2].get<std::string>(), true);
+  ASSERT_EQ(s.size(), 3u);
+  const double xs[3] = {100.0, 103.0, 106.0};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double si = s0 + static_cast<double>(s[i]) / 1000.0, di = static_cast<double>(dd[i]) / 1000.0;
+    EXPECT_NEAR(x0 + si * std::cos(h) - di * std::sin(h), xs[i], 1e-3) << i;
+    EXPECT_NEAR(y0 + si * std::sin(h) + di * std::cos(h), 4.0, 1e-3) << i;
+  }
+  // Speed along s 15 m/s in mm/s, constant: the first value, then zero differences.
+  EXPECT_EQ(ints(d["traj"][3].get<std::string>(), false), (std::vector<long long>{15000, 0, 0}));
+}
+
+TEST(ReportData, IrregularSampleTimesAreListed) {
+  std::string log = kMiniLog;
+  const std::string from = "[0.200,103.000,4.000,15.000,1003.000,0.000]";
+  log.replace(log.find(from), from.size(), "[0.150,102.250,4.000,15.000,1002.250,0.000]");
+  const Json d = Json::parse(report_data_json(parse_episode(log, "mini.jsonl", no_csv())))["details"][0];
+  EXPECT_EQ(ints(d["traj"][0].get<std::string>(), true), (std::vector<long long>{0, 150, 400}));
+}
+
+TEST(ReportLoad, PlanningTimesFromTheCycleCsv) {
+  const std::string csv = (std::filesystem::temp_directory_path() / "asvp_test_report_cycles.csv").string();
+  {
+    std::ofstream f(csv);
+    f << "time,x,y,plan_us,cpu_us,qps\n0.000,100,4,1234.4,1100.6,2\n0.200,103,4,2500.0,2400.0,0\n";
+  }
+  LoadOptions o = no_csv();
+  o.cycles_csv = csv;
+  const Episode e = parse_episode(kMiniLog, "mini.jsonl", o);
+  std::filesystem::remove(csv);
+  ASSERT_TRUE(e.cycles[0].plan_us.has_value());
+  EXPECT_DOUBLE_EQ(*e.cycles[0].plan_us, 1234.4);
+  ASSERT_TRUE(e.cycles[1].cpu_us.has_value());
+  EXPECT_DOUBLE_EQ(*e.cycles[1].cpu_us, 2400.0);
+  const Json j = Json::parse(report_data_json(e));
+  EXPECT_EQ(ints(j["cycles"]["plan_us"].get<std::string>(), false), (std::vector<long long>{1234, 2500}));
+  EXPECT_EQ(ints(j["cycles"]["cpu_us"].get<std::string>(), false), (std::vector<long long>{1101, 2400}));
+  // Without the CSV: no times, and the page is told so (null).
+  const Json none = Json::parse(report_data_json(parse_episode(kMiniLog, "mini.jsonl", no_csv())));
+  EXPECT_TRUE(none["cycles"]["plan_us"].is_null());
+  EXPECT_TRUE(none["cycles"]["cpu_us"].is_null());
+  // A CSV that cannot be read is an error naming it.
+  o.cycles_csv = "/nonexistent/cycles_seed3.csv";
+  try {
+    (void)parse_episode(kMiniLog, "mini.jsonl", o);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& ex) {
+    EXPECT_NE(std::string(ex.what()).find("cycles_seed3.csv"), std::string::npos) << ex.what();
+  }
+}
+
+// An open-loop case as `asvp open-loop` writes it (cases/<case>.json), cut down by hand: two
+// cycles, the ego and the human driver every 0.1 s, one agent every 0.2 s.
+const char* kOpenLoopCase = R"({"case":"S:v7:s0","method":"asvp","scene":"S","vehicle":7,"maneuver":"LC",
+ "start_lane":2,"target_lane":3,"tracking":"perfect","error":null,"collision":null,
+ "outcome":{"success":true},
+ "cycles":[{"t":0.0,"status":"success","fallback":false,"behavior":"left","target_lane":3,"ego_lane":2},
+           {"t":0.2,"status":"no_feasible_sequence","fallback":true,"behavior":"keep","target_lane":3,"ego_lane":2}],
+ "track_columns":["t","x","y","heading","speed","accel","lane"],
+ "ego_track":[[0.0,10,1,0,12,0,2],[0.1,11.2,1,0,12,0,2],[0.2,12.4,1.1,0,12,0,2]],
+ "human_track":[[0.0,10,1,0,12,0,2],[0.1,11.1,1,0,11,0,2],[0.2,12.2,1,0,11,0,2]],
+ "agent_columns":["t","x","y","heading","speed"],
+ "agents":[{"id":512,"type":"car","length":5.5,"width":2.1,"states":[[0.0,40,1,0,10],[0.2,42,1,0,10]]}]})";
+
+TEST(ReportLoad, OpenLoopCase) {
+  const Episode e = parse_episode(kOpenLoopCase, "asvp_S_v7_s0.json", no_csv());
+  EXPECT_EQ(e.kind, "open_loop");
+  ASSERT_EQ(e.vehicles.size(), 3u);
+  EXPECT_EQ(e.vehicles[0].role, "ego");
+  EXPECT_EQ(e.vehicles[1].role, "human");
+  EXPECT_EQ(e.vehicles[2].id, 512);
+  EXPECT_DOUBLE_EQ(e.vehicles[2].length, 5.5);
+  ASSERT_EQ(e.cycles.size(), 2u);
+  EXPECT_EQ(e.cycles[0].behavior, "left");
+  EXPECT_EQ(e.cycles[1].status, "no_feasible_sequence");
+  EXPECT_TRUE(e.cycles[1].fallback);
+  // One frame per planning instant, with the ego, the human driver and the agent.
+  ASSERT_EQ(e.frames.size(), 2u);
+  for (const Frame& f : e.frames) EXPECT_EQ(f.poses.size(), 3u);
+  EXPECT_DOUBLE_EQ(e.frames[1].poses[0].x, 12.4);  // the ego at 0.2 s
+  EXPECT_DOUBLE_EQ(e.frames[1].poses[1].x, 12.2);  // the human driver
+  EXPECT_DOUBLE_EQ(e.frames[1].poses[2].x, 42.0);
+  // The page gets them.
+  const Json j = Json::parse(report_data_json(e));
+  EXPECT_EQ(j["vehicles"]["role"], "eha");
+  EXPECT_EQ(j["cycles"]["n"], 2);
+  // A case that records an error is refused, naming the file and the error.
+  std::string failed = kOpenLoopCase;
+  failed.replace(failed.find("\"error\":null"), 12, "\"error\":\"no lane\"");
+  try {
+    (void)parse_episode(failed, "asvp_S_v7_s0.json", no_csv());
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& ex) {
+    EXPECT_NE(std::string(ex.what()).find("asvp_S_v7_s0.json"), std::string::npos) << ex.what();
+    EXPECT_NE(std::string(ex.what()).find("no lane"), std::string::npos) << ex.what();
+  }
 }
 
 // ------------------------------------------------------------------ derived series
@@ -261,11 +374,16 @@ TEST(ReportAnalysis, FiniteDifferencesOfPolynomials) {
   ASSERT_EQ(samples.size(), 26u);
   for (std::size_t i = 3; i + 3 < samples.size(); ++i) {
     const double t = samples[i].t;
-    EXPECT_NEAR(samples[i].s_dot, 2 + t, 1e-9) << t;
-    EXPECT_NEAR(samples[i].d_dot, 0.3 * t * t, 0.3 * 0.04 / 3 + 1e-9) << t;  // central: + h^2 d'''/6
-    EXPECT_NEAR(samples[i].s_ddot, 1.0, 1e-9) << t;
+    // d_dot by central differences is off by h^2 d'''/6 = 0.004 m/s (a cubic); s_dot =
+    // sqrt(speed^2 - d_dot^2) inherits that as d_dot * 0.004 / s_dot, and its differences
+    // (s_ddot, s_jerk) the derivatives of that error e = -0.0012 t^2 / (2 + t): |e'| < 1.2e-3,
+    // |e''| = 0.0096 / (2 + t)^3.
+    const double d_dot_error = 0.04 * 0.6 / 6;
+    EXPECT_NEAR(samples[i].s_dot, 2 + t, 1.05 * 0.3 * t * t * d_dot_error / (2 + t) + 1e-9) << t;
+    EXPECT_NEAR(samples[i].d_dot, 0.3 * t * t, d_dot_error + 1e-9) << t;
+    EXPECT_NEAR(samples[i].s_ddot, 1.0, 1.5e-3) << t;
     EXPECT_NEAR(samples[i].d_ddot, 0.6 * t, 1e-6) << t;
-    EXPECT_NEAR(samples[i].s_jerk, 0.0, 1e-6) << t;
+    EXPECT_NEAR(samples[i].s_jerk, 0.0, 1.2 * 0.0096 / std::pow(2 + t, 3) + 1e-6) << t;
     EXPECT_NEAR(samples[i].d_jerk, 0.6, 1e-6) << t;
   }
 }
@@ -391,6 +509,33 @@ TEST(ReportClosedLoop, FiguresHoldTheElementsOfTheCycle) {
   const std::string prof = profiles_svg(e, cycle);
   EXPECT_EQ(count_of(prof, "class='limit'"), 12u);  // two per panel
   EXPECT_EQ(count_of(prof, "class='curve'"), 6u);
+}
+
+TEST(ReportClosedLoop, WriteFiguresWritesEveryView) {
+  const Generated& g = generated();
+  const Episode e = parse_episode(g.log, "episode_seed1.jsonl", no_csv());
+  const std::string dir = (std::filesystem::temp_directory_path() / "asvp_test_report_figures").string();
+  std::filesystem::remove_all(dir);
+  FigureOptions fo;
+  fo.png = "none";
+  std::string note;
+  const auto files = write_figures(e, dir, fo, &note);
+  const int cycle = default_cycle(e);
+  const std::string tag = "_cycle" + std::to_string(cycle);
+  // No planning times without the CSV: no planning-time figure.
+  const std::vector<std::string> expected = {"birdseye" + tag + ".svg", "st_dt" + tag + ".svg", "profiles" + tag + ".svg",
+                                             "run_speed.svg"};
+  ASSERT_EQ(files.size(), expected.size());
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    EXPECT_EQ(std::filesystem::path(files[k]).filename().string(), expected[k]);
+    std::ifstream f(files[k]);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    EXPECT_EQ(ss.str().rfind("<svg", 0), 0u) << files[k];
+    EXPECT_NE(ss.str().find("</svg>"), std::string::npos) << files[k];
+  }
+  EXPECT_NE(note.find("--png none"), std::string::npos) << note;
+  std::filesystem::remove_all(dir);
 }
 
 // ------------------------------------------------------------------ a plan result
