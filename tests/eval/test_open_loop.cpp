@@ -93,7 +93,7 @@ TEST(OpenLoopMetrics, ResponseTimeOfTheFrontVehicle) {
   EXPECT_NEAR(f.response_time, 2.5, 1e-9);
   // Front vehicle standing 15 m ahead (gap 10 m), ego at 10 m/s braking at 2 m/s^2:
   // stopping distance 25 m > 10 m, so no delay is enough.
-  const auto g = asvp::eval::front_response(road, ego, {{20.0, 0.0, 0.0, 0.0, 5.0, 2.0}}, 2.0);
+  const auto g = asvp::eval::front_response(road, ego, {{15.0, 0.0, 0.0, 0.0, 5.0, 2.0}}, 2.0);
   ASSERT_TRUE(g.exists);
   EXPECT_NEAR(g.gap, 10.0, 1e-9);
   EXPECT_EQ(g.response_time, 0.0);
@@ -206,8 +206,9 @@ TEST(OpenLoopProtocol, BrakesBehindASlowerRecordedLeader) {
   EXPECT_NEAR(end.t, 10.0, 1e-9);
   EXPECT_LT(r.planner.mean_speed, 15.0);
   EXPECT_GT(r.planner.min_response_time, 0.0);
-  // The human: 15 -> 5 m/s over 5 s, then 5 m/s: mean (10 * 5 + 5 * 5) / 10 = 7.5 m/s.
-  EXPECT_NEAR(r.human.mean_speed, 7.5, 0.02);
+  // The human: 15 -> 5 m/s over 5 s, then 5 m/s: time mean (10 * 5 + 5 * 5) / 10 = 7.5 m/s;
+  // the samples at 0, 0.05, ..., 9.95 s (left sum) add 0.05 / 2 * (15 - 5) / 10 = 0.025.
+  EXPECT_NEAR(r.human.mean_speed, 7.525, 1e-9);
   EXPECT_EQ(r.human.samples, 200);  // every 0.05 s
   EXPECT_EQ(r.human_collisions, 0);
   // At t = 0 the human gap is 60 - 5 = 55 m at 15 vs 5 m/s:
@@ -217,7 +218,7 @@ TEST(OpenLoopProtocol, BrakesBehindASlowerRecordedLeader) {
   EXPECT_EQ(r.human_track[0].front, 2);
 }
 
-TEST(OpenLoopProtocol, ChangesToTheTargetLane) {
+TEST(OpenLoopProtocol, TheTargetLaneIsDesiredInEveryCycle) {
   const ReplayScene scene = lane_change_scene();
   OpenLoopConfig config;
   const auto cases = asvp::eval::enumerate_cases({scene}, config);
@@ -226,14 +227,31 @@ TEST(OpenLoopProtocol, ChangesToTheTargetLane) {
   const auto r = asvp::eval::run_case(scene, cases[0], "asvp", asvp::PlannerParams{}, config);
   ASSERT_FALSE(r.error) << r.error_message;
   EXPECT_FALSE(r.collided);
+  ASSERT_EQ(r.cycle_log.size(), 50u);
+  // Free road: every cycle plans a verified trajectory ending in the target lane 1: a left
+  // change while the planner puts the ego in lane 0, lane keeping once it is in lane 1.
+  for (const auto& c : r.cycle_log) {
+    EXPECT_EQ(c.status_name, "success") << "t = " << c.time;
+    EXPECT_EQ(c.behavior, c.ego_lane == 0 ? "left" : "keep") << "t = " << c.time;
+    EXPECT_EQ(c.target_lane, 1) << "t = " << c.time;
+  }
+  // A case that ends in the start lane is not a failure, it missed the target.
+  EXPECT_EQ(r.success, r.reached_target);
+  EXPECT_FALSE(r.failure);
+}
+
+TEST(OpenLoopProtocol, ChangesToTheTargetLane) {
+  const ReplayScene scene = lane_change_scene();
+  OpenLoopConfig config;
+  const auto cases = asvp::eval::enumerate_cases({scene}, config);
+  ASSERT_EQ(cases.size(), 1u);
+  const auto r = asvp::eval::run_case(scene, cases[0], "asvp", asvp::PlannerParams{}, config);
+  ASSERT_FALSE(r.error) << r.error_message;
+  EXPECT_FALSE(r.collided);
   EXPECT_EQ(r.planner.end_lane, 1);
   EXPECT_TRUE(r.reached_target);
   EXPECT_TRUE(r.success);
-  EXPECT_FALSE(r.failure);
   EXPECT_GE(r.lane_changes, 1);
-  // The planner was told the target lane every cycle.
-  ASSERT_FALSE(r.cycle_log.empty());
-  EXPECT_EQ(r.cycle_log.back().ego_lane, 1);
 }
 
 TEST(OpenLoopProtocol, RearEndByANonReactiveFollowerIsBlamedOnTheReplay) {
