@@ -44,7 +44,8 @@ namespace asvp {
 /// least the displacement at t0 (0 when the push starts at once and w0 <= 0).
 /// Unlike reach_displacement this honours the jerk limit all the way: a lateral speed towards
 /// a lane edge is only stopped after a jerk ramp, which is what the QP's control-point bounds
-/// can do. Evaluated on a 5 ms grid plus t0 and t1 (error below 1e-4 m at these limits).
+/// can do. Integrated exactly piece by piece (the phases split where they change; about 60
+/// pieces for a 5 s horizon).
 /// @pre 0 <= t0 <= t1, a_max > 0, j_max > 0, cap > 0.
 [[nodiscard]] double forced_excursion(double w0, double a0, double t0, double t1, double a_max,
                                       double j_max, double cap);

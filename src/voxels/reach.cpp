@@ -69,8 +69,10 @@ Interval lateral_reach(double d0, double d0_dot, double d0_ddot, double t, doubl
 
 double forced_excursion(double w0, double a0, double t0, double t1, double a_max, double j_max,
                         double cap) {
-  // Integrate the push with a jerk held constant over each step (exact cubic per step).
-  constexpr double kStep = 0.005;
+  // Integrate the push with a jerk held constant over each step (exact cubic per step). Every
+  // change of phase splits the step exactly and the peak is found where the speed crosses
+  // zero, so the step length only bounds how far apart the evaluated points lie.
+  constexpr double kStep = 0.1;
   double x = 0.0, v = w0, a = a0, t = 0.0;
   double best = -std::numeric_limits<double>::infinity();
   const auto consider = [&](double value) { best = std::max(best, value); };
