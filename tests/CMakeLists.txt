@@ -42,6 +42,9 @@ if(TARGET asvp_eval)
   asvp_add_test_suite(asvp_eval_tests SOURCES ${EVAL_TEST_SOURCES} LIBS asvp_eval)
 endif()
 
+# find_package(asvp) from an installed prefix, by a separate project.
+add_subdirectory(package)
+
 # Command-line and example checks live next to the tools (see apps/ and examples/).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND TARGET asvp_cli)
   add_subdirectory(cli)
