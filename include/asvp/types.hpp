@@ -15,7 +15,7 @@ namespace asvp {
 /// fields are ignored).
 /// @warning Values beyond physical sense are rejected as Status::kInvalidEgo with the field
 ///          named: |x|, |y|, |s| > 1e7 m, |speed|, |s_dot|, |d_dot| > 150 m/s, |accel|,
-///          |s_ddot|, |d_ddot| > 100 m/s^2, |curvature| > 10 1/m, |d| > 1000 m, |heading| > 1e6 rad.
+///          |s_ddot|, |d_ddot| > 100 m/s^2, |curvature| > 1000 1/m, |d| > 1000 m, |heading| > 1e6 rad.
 struct EgoState {
   CartesianState cartesian;            ///< Pose, speed, acceleration, curvature of the centre.
   std::optional<FrenetState> frenet;   ///< Alternative: state in the frame of lane `lane`.

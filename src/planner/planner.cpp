@@ -33,7 +33,7 @@ bool finite(double v) { return std::isfinite(v); }
 constexpr double kMaxPosition = kMaxRoadCoordinate;  // [m]
 constexpr double kMaxSpeed = 150.0;                  // [m/s]
 constexpr double kMaxAcceleration = 100.0;           // [m/s^2]
-constexpr double kMaxCurvature = 10.0;               // [1/m]
+constexpr double kMaxCurvature = 1000.0;             // [1/m] (a plan near standstill can reach 100+)
 constexpr double kMaxLateralOffset = 1000.0;         // [m]
 constexpr double kMaxFootprint = 100.0;              // [m]
 
