@@ -53,7 +53,12 @@ std::string other_value(const PlannerParams& p, const asvp::data::ParamInfo& f) 
     case ParamKind::kInteger: return std::to_string(std::stoi(*get_param(p, f.name)) + 1);
     case ParamKind::kBool: return *get_param(p, f.name) == "true" ? "false" : "true";
     case ParamKind::kNumberList: return "0,0.5,1.5,3";
-    case ParamKind::kEnum: return f.choices.back();
+    case ParamKind::kEnum:
+      // The first name that is not the current value (get_param quotes enum names).
+      for (const auto& c : f.choices) {
+        if ("\"" + c + "\"" != *get_param(p, f.name)) return c;
+      }
+      return f.choices.back();
   }
   return {};
 }
