@@ -36,15 +36,10 @@ struct Checker {
   }
 };
 
-}  // namespace
-
-double first_collision_time(const Trajectory& trajectory, const Scene& scene, double dt,
-                            int* agent) {
-  if (agent != nullptr) *agent = -1;
-  if (trajectory.empty() || !(dt > 0.0)) return -1.0;
-  const double end = trajectory.duration();
-  // Only agents whose swept box comes within reach of the trajectory's hull (the convex hull
-  // of the control points bounds the curve) can collide: test those alone.
+// The agents whose swept box over [0, end] comes within reach of the trajectory's hull (the
+// convex hull of the control points bounds the curve): only these can collide. Fills `near`
+// (cleared first) with their indices in scene.agents, in order.
+void agents_near(const Trajectory& trajectory, const Scene& scene, double end, std::vector<int>& near) {
   const auto hull = [](const PiecewiseBezier& curve) {
     const auto& cp = curve.control_points();
     const auto [lo, hi] = std::minmax_element(cp.begin(), cp.end());
@@ -53,7 +48,7 @@ double first_collision_time(const Trajectory& trajectory, const Scene& scene, do
   const Interval ego_s = hull(trajectory.s());
   const Interval ego_d = hull(trajectory.d());
   const double ego_radius = 0.5 * std::hypot(scene.ego_length, scene.ego_width);
-  std::vector<int> near;
+  near.clear();
   for (std::size_t a = 0; a < scene.agents.size(); ++a) {
     const FrenetAgent& o = scene.agents[a];
     const double r = ego_radius + 0.5 * std::hypot(o.length, o.width);
@@ -62,6 +57,17 @@ double first_collision_time(const Trajectory& trajectory, const Scene& scene, do
     if (Interval{o.d - r, o.d + r}.intersect(ego_d).empty()) continue;
     near.push_back(static_cast<int>(a));
   }
+}
+
+}  // namespace
+
+double first_collision_time(const Trajectory& trajectory, const Scene& scene, double dt,
+                            int* agent) {
+  if (agent != nullptr) *agent = -1;
+  if (trajectory.empty() || !(dt > 0.0)) return -1.0;
+  const double end = trajectory.duration();
+  std::vector<int> near;
+  agents_near(trajectory, scene, end, near);
   if (near.empty()) return -1.0;
   dt = std::max(dt, kMinVerificationDt);
   const int steps = static_cast<int>(std::ceil(end / dt - 1e-9));
@@ -208,25 +214,10 @@ double first_collision_time_fast(const Trajectory& trajectory, const Scene& scen
   if (agent != nullptr) *agent = -1;
   if (trajectory.empty() || !(dt > 0.0)) return -1.0;
   const double end = trajectory.duration();
-  const auto hull = [](const PiecewiseBezier& curve) {
-    const auto& cp = curve.control_points();
-    const auto [lo, hi] = std::minmax_element(cp.begin(), cp.end());
-    return Interval{*lo, *hi};
-  };
-  const Interval ego_s = hull(trajectory.s());
-  const Interval ego_d = hull(trajectory.d());
-  const double ego_radius = 0.5 * std::hypot(scene.ego_length, scene.ego_width);
   std::vector<int>& near = ws.near;
-  near.clear();
-  for (std::size_t a = 0; a < scene.agents.size(); ++a) {
-    const FrenetAgent& o = scene.agents[a];
-    const double r = ego_radius + 0.5 * std::hypot(o.length, o.width);
-    const Interval swept{std::min(o.s, o.s_at(end)) - r, std::max(o.s, o.s_at(end)) + r};
-    if (swept.intersect(ego_s).empty()) continue;
-    if (Interval{o.d - r, o.d + r}.intersect(ego_d).empty()) continue;
-    near.push_back(static_cast<int>(a));
-  }
+  agents_near(trajectory, scene, end, near);
   if (near.empty()) return -1.0;
+  const double ego_radius = 0.5 * std::hypot(scene.ego_length, scene.ego_width);
   dt = std::max(dt, kMinVerificationDt);
   const int steps = static_cast<int>(std::ceil(end / dt - 1e-9));
   for (int i = 0; i <= steps; ++i) {
