@@ -74,7 +74,10 @@ struct AxisState {
 /// + w1 (end position - alpha)^2 + w2 (end velocity - beta)^2 + w3 int d_dot^2 (d only)
 /// + w4 int s_ddot^2 (s only) over every segment, in real time; H = 2 * that quadratic form
 /// + hessian_regularizer * I, g its linear part (the constant sum of w1 alpha^2 + w2 beta^2
-/// is dropped). Arguments outside the preconditions (no segments, limits.size() != segments,
+/// is dropped). The regulariser is centred on a neutral trajectory, not on 0: g also holds
+/// -hessian_regularizer * r with r the control points of the constant-speed extrapolation
+/// (s: position + velocity * t) or of the held initial position (d), so that an objective
+/// that leaves the speed free (jerk only) keeps it instead of braking towards position 0. Arguments outside the preconditions (no segments, limits.size() != segments,
 /// a segment without positive duration, a non-finite initial state) give a problem that
 /// QpProblem::check() rejects.
 [[nodiscard]] QpProblem build_axis_qp(Axis axis, const Corridor& corridor, const AxisState& initial,

@@ -32,6 +32,30 @@ constexpr double kWidenMargin = 1e-6;
 double widen_up(double value) { return value + kWidenMargin * std::max(1.0, std::abs(value)); }
 double widen_down(double value) { return value - kWidenMargin * std::max(1.0, std::abs(value)); }
 
+/// Pulls the regulariser towards a neutral trajectory instead of towards position 0: with
+/// hessian_regularizer * I alone, 0.5 reg |x|^2 drags every s control point back to the ego's
+/// position (s = 0), which, when the objective leaves the speed free (the jerk-only ablation,
+/// STV), made the planner decelerate every cycle to a standstill. The neutral trajectory is
+/// the constant-speed extrapolation on s and the initial lateral position on d, so
+/// 0.5 reg |x - r|^2 adds g -= reg r (the constant is dropped).
+void add_regularizer_reference(Axis axis, const Corridor& corridor, const AxisState& initial,
+                               double regularizer, Eigen::VectorXd& gradient) {
+  if (regularizer == 0.0) {
+    return;
+  }
+  const double t0 = corridor.segments.front().lt;
+  const double speed = axis == Axis::kS ? initial.velocity : 0.0;
+  for (std::size_t i = 0; i < corridor.segments.size(); ++i) {
+    const double lt = corridor.segments[i].lt;
+    const double h = corridor.segments[i].ut - lt;
+    for (int k = 0; k < kCp; ++k) {
+      const double t = (lt - t0) + h * static_cast<double>(k) / static_cast<double>(kCp - 1);
+      gradient(kCp * static_cast<Eigen::Index>(i) + k) -=
+          regularizer * (initial.position + speed * t);
+    }
+  }
+}
+
 /// Normal limits of an axis from the parameters.
 SegmentLimits normal_limits(Axis axis, const PlannerParams& params) {
   if (axis == Axis::kS) {
@@ -304,6 +328,8 @@ QpProblem build_axis_qp(Axis axis, const Corridor& corridor, const AxisState& in
     problem.gradient.segment(kCp * i, kCp) += lin;
   }
   problem.hessian.diagonal().array() += params.hessian_regularizer;
+  add_regularizer_reference(axis, corridor, initial, params.hessian_regularizer,
+                            problem.gradient);
   // Exact symmetry for the solvers (the blocks are symmetric up to rounding).
   const Eigen::MatrixXd symmetric = 0.5 * (problem.hessian + problem.hessian.transpose());
   problem.hessian = symmetric;
@@ -408,6 +434,8 @@ const QpProblem& AxisQpBuilder::build(Axis axis, const Corridor& corridor, const
     }
     problem.gradient.segment(kCp * i, kCp) += lin;
   }
+  add_regularizer_reference(axis, corridor, initial, params.hessian_regularizer,
+                            problem.gradient);
   return problem;
 }
 

@@ -186,8 +186,20 @@ TEST(AxisQpObjective, EqualsWeightedSumOfTermsByNumericIntegration) {
         const double end_vel = piece.evaluate(seg.ut, 1) - beta;
         expected += params.w_end_pos * end_pos * end_pos + params.w_end_vel * end_vel * end_vel;
       }
-      expected += 0.5 * regularizer * x.squaredNorm();
-      double constant = 0.0;
+      // The regulariser is centred on the neutral trajectory: constant speed on s (a linear
+      // function's quintic control points are its values at lt + k h / 5), the held initial
+      // position on d.
+      Eigen::VectorXd neutral(x.size());
+      for (std::size_t i = 0; i < corridor.segments.size(); ++i) {
+        const CorridorSegment& seg = corridor.segments[i];
+        for (int k = 0; k < 6; ++k) {
+          const double t = seg.lt - corridor.segments.front().lt + (seg.ut - seg.lt) * k / 5.0;
+          neutral(static_cast<Eigen::Index>(6 * i) + k) =
+              initial.position + (axis == Axis::kS ? initial.velocity * t : 0.0);
+        }
+      }
+      expected += 0.5 * regularizer * (x - neutral).squaredNorm();
+      double constant = 0.5 * regularizer * neutral.squaredNorm();
       for (const CorridorSegment& seg : corridor.segments) {
         const double alpha = axis == Axis::kS ? seg.alpha_s : seg.alpha_d;
         const double beta = axis == Axis::kS ? seg.beta_s : seg.beta_d;

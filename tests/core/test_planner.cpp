@@ -32,6 +32,20 @@ TEST(Planner, FreeRoadKeepsLaneTowardsVMax) {
   EXPECT_NEAR(end.d, 0.0, 1e-3);
 }
 
+TEST(Planner, JerkOnlyObjectiveKeepsTheSpeedOnAFreeRoad) {
+  // With w1..w4 = 0 every constant-speed trajectory is a minimum; the QP's regulariser must
+  // not pick the one that brakes towards the ego's position (it did: the jerk-only ablation
+  // and STV came to a standstill in closed loop).
+  PlannerParams params;
+  params.objective = ObjectiveMode::kJerkOnly;
+  Planner planner(params);
+  const PlanResult r = planner.plan(straight_input(3, 1, 15.0));
+  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+  for (double t = 0.0; t <= r.trajectory.duration(); t += 0.5) {
+    EXPECT_NEAR(r.trajectory.at(t).s_dot, 15.0, 0.05) << "t = " << t;
+  }
+}
+
 TEST(Planner, SlowLeaderWithFreeLeftLaneChangesLeft) {
   PlanningInput in = straight_input(3, 1, 15.0);
   add_agent(in, 1, 1, 30.0, 8.0);
