@@ -45,6 +45,7 @@ struct ClosedLoopOptions {
   std::string method = "asvp";
   std::string out = "closed_loop_out";
   bool no_episode_log = false;
+  std::string log_voxels = "all";
   bool continue_after_collision = false;
   bool quiet = false;
 };
@@ -82,6 +83,7 @@ int run_method(const ClosedLoopOptions& o, const std::string& method, const std:
   }
   config.tracking = *tracking;
   config.episode_log = !o.no_episode_log;
+  config.log_all_voxels = o.log_voxels == "all";
   config.sim.lanes = o.lanes;
   config.sim.vehicles = o.vehicles;
   config.sim.density = o.density;
@@ -328,6 +330,11 @@ Runner register_closed_loop(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--no-episode-log", o->no_episode_log, "Do not write episode_seed<N>.jsonl");
+  sub->add_option("--log-voxels", o->log_voxels,
+                  "Voxels in the episode log: all (every voxel of each cycle, for asvp view) or "
+                  "chosen (the chosen sequence only, a smaller log)")
+      ->check(CLI::IsMember({"all", "chosen"}))
+      ->capture_default_str();
   sub->add_flag("--continue-after-collision", o->continue_after_collision,
                 "Record ego collisions and drive on (default: a collision ends the run)");
   sub->add_flag("--quiet", o->quiet, "No progress bar, no table");

@@ -245,6 +245,10 @@ std::string header_line(const sim::Simulator& sim, const ClosedLoopConfig& confi
   out += std::string(",\"see_behind\":") + (c.see_behind ? "true" : "false");
   out += ",\"step_fields\":[\"id\",\"x\",\"y\",\"heading\",\"speed\"]";
   out += ",\"trajectory_fields\":[\"t\",\"x\",\"y\",\"speed\",\"s\",\"d\"]";
+  out += ",\"voxel_fields\":[\"index\",\"lane\",\"s_lo\",\"s_hi\",\"d_lo\",\"d_hi\",\"front_agent\","
+         "\"rear_agent\"]";
+  out += ",\"agent_fields\":[\"id\",\"s\",\"d\",\"speed\",\"length\",\"width\",\"lanes\"]";
+  out += std::string(",\"log_voxels\":") + (config.log_all_voxels ? "\"all\"" : "\"chosen\"");
   out += ",\"vehicles\":[";
   bool first = true;
   for (const auto& v : sim.vehicles()) {
@@ -282,7 +286,84 @@ std::string step_line(const sim::Simulator& sim) {
   return out;
 }
 
-std::string cycle_line(const CycleRecord& r) {
+// Every candidate, the scene's agents and (all_voxels) every voxel, compactly: rows of
+// numbers in the order the header's voxel_fields / agent_fields name.
+void put_scene(std::string& out, const CycleRecord& r, bool all_voxels) {
+  out += ",\"candidates\":[";
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    const LogCandidate& c = r.candidates[i];
+    if (i) out += ',';
+    out += "{\"behavior\":";
+    put_string(out, c.behavior);
+    out += ",\"failure\":";
+    put_string(out, c.failure);
+    out += ",\"reason\":";
+    put_string(out, c.reason);
+    out += ",\"cost\":";
+    put(out, c.cost);
+    out += ",\"selection_cost\":";
+    put(out, c.selection_cost);
+    out += ",\"layers_used\":" + std::to_string(c.layers_used) +
+           ",\"tail_removals\":" + std::to_string(c.tail_removals) +
+           ",\"qps_solved\":" + std::to_string(c.qps_solved) + ",\"sequence\":";
+    if (c.sequence.empty()) {
+      out += "null";
+    } else {
+      out += "{\"voxels\":[";
+      for (std::size_t k = 0; k < c.sequence.size(); ++k) {
+        if (k) out += ',';
+        out += std::to_string(c.sequence[k]);
+      }
+      out += "],\"switch_layer\":" + std::to_string(c.switch_layer) + '}';
+    }
+    out += '}';
+  }
+  out += "],\"agents\":[";
+  for (std::size_t i = 0; i < r.agents.size(); ++i) {
+    const LogAgent& a = r.agents[i];
+    if (i) out += ',';
+    out += '[' + std::to_string(a.id) + ',';
+    put(out, a.s);
+    out += ',';
+    put(out, a.d);
+    out += ',';
+    put(out, a.speed);
+    out += ',';
+    put(out, a.length);
+    out += ',';
+    put(out, a.width);
+    out += ',' + std::to_string(a.lanes) + ']';
+  }
+  out += ']';
+  if (!all_voxels) return;
+  out += ",\"layers\":[";
+  for (std::size_t i = 0; i < r.layers.size(); ++i) {
+    const LogLayer& l = r.layers[i];
+    if (i) out += ',';
+    out += "{\"layer\":" + std::to_string(l.layer) + ",\"lt\":";
+    put(out, l.lt);
+    out += ",\"ut\":";
+    put(out, l.ut);
+    out += ",\"voxels\":[";
+    for (std::size_t k = 0; k < l.voxels.size(); ++k) {
+      const LogVoxel& v = l.voxels[k];
+      if (k) out += ',';
+      out += '[' + std::to_string(v.index) + ",\"" + v.lane + "\",";
+      put(out, v.s_lo);
+      out += ',';
+      put(out, v.s_hi);
+      out += ',';
+      put(out, v.d_lo);
+      out += ',';
+      put(out, v.d_hi);
+      out += ',' + std::to_string(v.front_agent) + ',' + std::to_string(v.rear_agent) + ']';
+    }
+    out += "]}";
+  }
+  out += ']';
+}
+
+std::string cycle_line(const CycleRecord& r, bool all_voxels) {
   std::string out = "{\"type\":\"cycle\",\"step\":" + std::to_string(r.step) + ",\"t\":";
   put(out, r.time);
   out += ",\"status\":";
@@ -316,7 +397,9 @@ std::string cycle_line(const CycleRecord& r) {
     if (i) out += ',';
     put_box(out, r.voxels[i]);
   }
-  out += "]}\n";
+  out += ']';
+  put_scene(out, r, all_voxels);
+  out += "}\n";
   return out;
 }
 
@@ -456,10 +539,13 @@ RunOutput run_closed_loop(const ClosedLoopConfig& config, sim::Simulator& sim,
         ++m.aborted_lane_changes;
       }
       prev_behavior = rec.behavior;
-      if (log) *episode << cycle_line(rec);
+      if (log) *episode << cycle_line(rec, config.log_all_voxels);
       rec.trajectory.clear();
       rec.corridor.clear();
       rec.voxels.clear();
+      rec.candidates.clear();
+      rec.layers.clear();
+      rec.agents.clear();
       out.cycles.push_back(std::move(rec));
     }
     sim.step();

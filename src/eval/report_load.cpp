@@ -142,8 +142,28 @@ Box box_of(const Json& j) {
   return b;
 }
 
-// Voxel layers in the layout of the result JSON ("voxels": [{layer, lt, ut, voxels: [...]}]).
-std::vector<Box> voxel_layers(const Json& layers) {
+// A voxel row of an episode log: numbers (and the lane letter) in the order of the header's
+// voxel_fields.
+Box box_of_row(const Json& row, const std::vector<std::string>& fields) {
+  Box b;
+  for (std::size_t k = 0; k < fields.size() && k < row.size(); ++k) {
+    const std::string& f = fields[k];
+    const Json& v = row[k];
+    if (f == "lane") b.lane = lane_char(v.is_string() ? v.get<std::string>() : "C");
+    else if (f == "index") b.index = static_cast<int>(std::lround(num(v, -1.0)));
+    else if (f == "s_lo") b.s_lo = num(v);
+    else if (f == "s_hi") b.s_hi = num(v);
+    else if (f == "d_lo") b.d_lo = num(v);
+    else if (f == "d_hi") b.d_hi = num(v);
+    else if (f == "front_agent") b.front_agent = static_cast<int>(std::lround(num(v, -1.0)));
+    else if (f == "rear_agent") b.rear_agent = static_cast<int>(std::lround(num(v, -1.0)));
+  }
+  return b;
+}
+
+// Voxel layers in the layout of the result JSON ("voxels": [{layer, lt, ut, voxels: [...]}]);
+// a voxel is an object, or (episode log) a row in the order of `fields`.
+std::vector<Box> voxel_layers(const Json& layers, const std::vector<std::string>& fields = {}) {
   std::vector<Box> out;
   if (!layers.is_array()) return out;
   for (const Json& l : layers) {
@@ -152,7 +172,7 @@ std::vector<Box> voxel_layers(const Json& layers) {
     const auto it = l.find("voxels");
     if (it == l.end() || !it->is_array()) continue;
     for (const Json& v : *it) {
-      Box b = box_of(v);
+      Box b = v.is_array() ? box_of_row(v, fields) : box_of(v);
       b.layer = layer;
       b.lt = lt;
       b.ut = ut;
@@ -223,6 +243,8 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
   std::map<int, int> index_of;  // vehicle id -> index
   std::vector<std::string> step_fields{"id", "x", "y", "heading", "speed"};
   std::vector<std::string> traj_fields{"t", "x", "y", "speed", "s", "d"};
+  std::vector<std::string> voxel_fields{"index", "lane", "s_lo", "s_hi", "d_lo", "d_hi", "front_agent", "rear_agent"};
+  std::vector<std::string> agent_fields{"id", "s", "d", "speed", "length", "width", "lanes"};
   bool see_behind = true;
   std::string method = "asvp";
   double speed_limit = 20.0;
@@ -231,6 +253,7 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
   bool header = false;
   bool ended = false;
   std::map<long, int> frame_of_step;
+  std::vector<char> agents_logged;  // per cycle: the log has the scene's agents
   const auto vehicle_index = [&](int id) {
     const auto it = index_of.find(id);
     if (it != index_of.end()) return it->second;
@@ -265,6 +288,8 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
       speed_limit = num(j, "speed_limit", 20.0);
       if (const auto it = j.find("step_fields"); it != j.end() && it->is_array()) step_fields = it->get<std::vector<std::string>>();
       if (const auto it = j.find("trajectory_fields"); it != j.end() && it->is_array()) traj_fields = it->get<std::vector<std::string>>();
+      if (const auto it = j.find("voxel_fields"); it != j.end() && it->is_array()) voxel_fields = it->get<std::vector<std::string>>();
+      if (const auto it = j.find("agent_fields"); it != j.end() && it->is_array()) agent_fields = it->get<std::vector<std::string>>();
       if (const auto it = j.find("vehicles"); it != j.end() && it->is_array()) {
         for (const Json& v : *it) {
           const int k = vehicle_index(integer(v, "id"));
@@ -361,10 +386,36 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
         for (const Json& b : *it) c.sequence.push_back(box_of(b));
       // Read when the log has them (same layout as the result JSON); see docs/viewer.md.
       if (const auto it = j.find("layers"); it != j.end() && it->is_array()) {
-        c.voxels = voxel_layers(*it);
+        c.voxels = voxel_layers(*it, voxel_fields);
         c.has_all_voxels = true;
       }
       if (const auto it = j.find("candidates"); it != j.end()) c.candidates = candidates_of(*it);
+      // The planner's own scene agents (logs since the candidates were added); else they are
+      // reconstructed from the poses below.
+      if (const auto it = j.find("agents"); it != j.end() && it->is_array()) {
+        for (const Json& row : *it) {
+          if (!row.is_array()) continue;
+          AgentView a;
+          for (std::size_t k = 0; k < agent_fields.size() && k < row.size(); ++k) {
+            const std::string& fld = agent_fields[k];
+            const double v = num(row[k]);
+            if (fld == "id") a.id = static_cast<int>(std::lround(v));
+            else if (fld == "s") a.s = v;
+            else if (fld == "d") a.d = v;
+            else if (fld == "speed") a.speed = v;
+            else if (fld == "length") a.length = v;
+            else if (fld == "width") a.width = v;
+            else if (fld == "lanes") {
+              const int bits = static_cast<int>(std::lround(v));
+              for (int b = 0; b < 3; ++b) a.in_lane[static_cast<std::size_t>(b)] = (bits >> b) & 1;
+            }
+          }
+          c.agents.push_back(a);
+        }
+        agents_logged.push_back(1);
+      } else {
+        agents_logged.push_back(0);
+      }
       c.has_detail = !c.trajectory.empty() || !c.corridor.empty() || !c.sequence.empty();
       if (!c.trajectory.empty()) {
         c.ego_s = c.trajectory.front().s;
@@ -393,11 +444,16 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
     e.lane_overlap_min = p->lane_overlap_min;
     e.agent_range = p->agent_range;
   }
-  for (CycleView& c : e.cycles) {
+  bool any_reconstructed = false;
+  for (std::size_t i = 0; i < e.cycles.size(); ++i) {
+    CycleView& c = e.cycles[i];
     straight_lane_bands(e, c);
-    if (c.has_detail) {
+    if (agents_logged[i]) {
+      for (AgentView& a : c.agents) a.ignored_in_current = a.in_lane[1] && a.s < c.ego_s;
+    } else if (c.has_detail) {
       reconstruct_agents(e, c, see_behind);
       c.agents_reconstructed = true;
+      any_reconstructed = true;
     }
   }
 
@@ -464,10 +520,11 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
     any_cand = any_cand || !c.candidates.empty();
     any_exact = any_exact || c.exact_derivatives;
   }
-  if (!any_all) e.notes.push_back("all voxels of a cycle: not in the episode log; the s-t views show the chosen sequence and its revised corridor only");
-  if (!any_cand) e.notes.push_back("candidates with cost / failure reason: not in the episode log (only the chosen behaviour and status)");
+  if (!any_all) e.notes.push_back("all voxels of a cycle: not in the episode log (written with --log-voxels chosen, or by an older runner); the s-t views show the chosen sequence and its revised corridor only");
+  if (!any_cand) e.notes.push_back("candidates with cost / failure reason: not in the episode log (an older runner: only the chosen behaviour and status)");
   if (!any_exact) e.notes.push_back("trajectory derivatives: finite differences of the logged samples (every 0.2 s, mm precision)");
-  e.notes.push_back("agents in the s-t views: reconstructed from the logged poses (constant speed along the lane, lanes by lateral overlap)");
+  if (any_reconstructed)
+    e.notes.push_back("agents in the s-t views: reconstructed from the logged poses (constant speed along the lane, lanes by lateral overlap)");
   return e;
 }
 

@@ -165,8 +165,12 @@ def main():
             return 1
     print("closed-loop episode log: " + a.log)
     header, steps, cycles = read_log(a.log)
-    # The cycle with the most voxels in its sequence + corridor (first of them), chosen here.
-    k = max(range(len(cycles)), key=lambda i: (len(cycles[i]["voxels"]) + len(cycles[i]["corridor"]), -i))
+    # Of the cycles that change lanes (the corridor has boxes in two lanes) the one with the most
+    # voxels (the first of them), else of all cycles; chosen here, passed with --cycle.
+    crossing = [i for i, c in enumerate(cycles)
+                if c["status"] == "success" and len(set(b["lane"] for b in c["corridor"])) > 1]
+    k = max(crossing or range(len(cycles)),
+            key=lambda i: (sum(len(layer["voxels"]) for layer in cycles[i].get("layers", [])), len(cycles[i]["voxels"]), -i))
     cyc = cycles[k]
     step = next(s for s in steps if s["step"] == cyc["step"])
     page = os.path.join(a.work, "report_closed_loop.html")
@@ -187,9 +191,18 @@ def main():
         check(r["frames"] == len(steps), "frames %d == steps in the log %d" % (r["frames"], len(steps)))
         check(r["cycles"] == len(cycles), "cycles %d == cycles in the log %d" % (r["cycles"], len(cycles)))
         check(r["cycle"] == k, "the selected cycle is %d" % k)
-        check(r["voxels"] == len(cyc["voxels"]), "voxels drawn %d == voxels of cycle %d in the log %d" % (r["voxels"], k, len(cyc["voxels"])))
+        # Every voxel of the cycle's scene (the log's "layers"), the chosen sequence ("voxels")
+        # outlined on top of them and drawn in the d-t view.
+        all_voxels = sum(len(layer["voxels"]) for layer in cyc["layers"])
+        check(all_voxels > len(cyc["voxels"]) > 0, "cycle %d logs %d voxels, %d of them in the chosen sequence" % (k, all_voxels, len(cyc["voxels"])))
+        check(r["voxels"] == all_voxels, "voxels drawn %d == voxels of cycle %d in the log %d" % (r["voxels"], k, all_voxels))
+        check(r["sequence_outlined"] == len(cyc["voxels"]), "sequence voxels outlined %d == %d" % (r["sequence_outlined"], len(cyc["voxels"])))
         check(r["corridor"] == len(cyc["corridor"]), "corridor boxes drawn %d == %d" % (r["corridor"], len(cyc["corridor"])))
         check(r["dt_boxes"] == len(cyc["voxels"]), "d-t boxes drawn %d == %d" % (r["dt_boxes"], len(cyc["voxels"])))
+        check(r["candidates"] == len(cyc["candidates"]) == 3, "candidates listed %d == candidates in the log %d == 3" % (r["candidates"], len(cyc["candidates"])))
+        # One footprint per (agent, lane it occupies) of the planner's scene (lane bits 1 R, 2 C, 4 L).
+        occ = sum(bin(ag[6] & 7).count("1") for ag in cyc["agents"])
+        check(r["agent_occupancies"] == occ, "agent footprints drawn %d == lane memberships in the log %d" % (r["agent_occupancies"], occ))
         check(r["vehicles"] == len(step["v"]), "vehicles drawn %d == vehicles at step %d %d" % (r["vehicles"], cyc["step"], len(step["v"])))
         check(r["ego"] == 1, "one ego drawn")
         check(r["trajectory"] == (1 if cyc["trajectory"] else 0), "the planned trajectory is drawn")

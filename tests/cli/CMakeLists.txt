@@ -57,3 +57,12 @@ if(ASVP_PYTHON3)
     COMMAND ${ASVP_PYTHON3} ${CHECK} --asvp ${ASVP_CLI} --input ${PROJECT_SOURCE_DIR}/examples/01_free_road.json
             --expect-exit 2 -- --param v_max=-5)
 endif()
+
+if(ASVP_PYTHON3)
+  # `asvp view` on a short closed-loop episode: exit status, a self-contained page with the log's
+  # voxels and candidates, the figures of --figures, exit 2 for unusable input.
+  add_test(NAME cli.view
+    COMMAND ${ASVP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_view.py --asvp ${ASVP_CLI}
+            --work ${CMAKE_CURRENT_BINARY_DIR}/view_check)
+  set_tests_properties(cli.view PROPERTIES TIMEOUT 300)
+endif()

@@ -207,6 +207,107 @@ TEST(ReportData, DetailEveryKeepsTheSelectedCycle) {
   EXPECT_EQ(j["details"].size(), 1u);  // cycle 0: kept (0 % 5 == 0 and selected)
 }
 
+// The mini log's first cycle with what the runner logs since the candidates were added: every
+// candidate, the scene's agents (rows of agent_fields) and every voxel (rows of voxel_fields).
+std::string mini_log_with_scene() {
+  std::string log = kMiniLog;
+  const std::string fields = "\"trajectory_fields\":[\"t\",\"x\",\"y\",\"speed\",\"s\",\"d\"]";
+  log.replace(log.find(fields), fields.size(),
+              fields + R"(,"voxel_fields":["index","lane","s_lo","s_hi","d_lo","d_hi","front_agent","rear_agent"],)"
+                       R"("agent_fields":["id","s","d","speed","length","width","lanes"],"log_voxels":"all")");
+  // Cycle 0: keep succeeded (sequence C0, C1), left failed in the QP, right reported no lane
+  // (made up: the loader takes what the log says). Agent 11 is not in the poses at all.
+  const std::string end_of_cycle0 = R"("d":[-1.050,1.050]}]})" "\n" R"({"type":"step","step":1)";
+  const std::size_t at = log.find(end_of_cycle0);
+  const std::string scene =
+      R"(,"candidates":[)"
+      R"({"behavior":"keep","failure":"none","reason":"","cost":12.500,"selection_cost":13.250,"layers_used":2,"tail_removals":0,"qps_solved":2,"sequence":{"voxels":[0,1],"switch_layer":-1}},)"
+      R"({"behavior":"left","failure":"qp_failed","reason":"d QP infeasible","cost":20.000,"selection_cost":null,"layers_used":2,"tail_removals":1,"qps_solved":4,"sequence":{"voxels":[0,2],"switch_layer":0}},)"
+      R"({"behavior":"right","failure":"no_lane","reason":"no right lane","cost":0.000,"selection_cost":0.000,"layers_used":0,"tail_removals":0,"qps_solved":0,"sequence":null}],)"
+      R"("agents":[[7,1030.000,0.000,12.000,5.000,2.000,2],[9,980.000,4.000,18.000,5.000,2.000,4],[11,995.000,0.100,14.000,4.500,1.800,3]],)"
+      R"("layers":[{"layer":0,"lt":0.000,"ut":0.400,"voxels":[[0,"C",1000.000,1006.000,-0.500,0.500,7,-1]]},)"
+      R"({"layer":1,"lt":0.400,"ut":0.900,"voxels":[[0,"R",990.000,1040.000,-6.000,-2.000,-1,-1],[1,"C",1002.000,1015.000,-1.050,1.050,7,11],[2,"L",985.500,1030.250,2.000,6.000,-1,9]]}])";
+  log.insert(at + std::string(R"("d":[-1.050,1.050]}])").size(), scene);
+  return log;
+}
+
+TEST(ReportLoad, MiniLogWithCandidatesAgentsAndAllVoxels) {
+  const Episode e = parse_episode(mini_log_with_scene(), "mini.jsonl", no_csv());
+  const CycleView& c = e.cycles[0];
+  ASSERT_TRUE(c.has_all_voxels);
+  ASSERT_EQ(c.voxels.size(), 4u);
+  const Box& l = c.voxels[3];
+  EXPECT_EQ(l.lane, 'L');
+  EXPECT_EQ(l.layer, 1);
+  EXPECT_EQ(l.index, 2);
+  EXPECT_DOUBLE_EQ(l.lt, 0.4);
+  EXPECT_DOUBLE_EQ(l.ut, 0.9);
+  EXPECT_DOUBLE_EQ(l.s_lo, 985.5);
+  EXPECT_DOUBLE_EQ(l.s_hi, 1030.25);
+  EXPECT_DOUBLE_EQ(l.d_lo, 2.0);
+  EXPECT_EQ(l.front_agent, -1);
+  EXPECT_EQ(l.rear_agent, 9);
+  EXPECT_EQ(c.voxels[2].front_agent, 7);
+  ASSERT_EQ(c.candidates.size(), 3u);
+  EXPECT_EQ(c.candidates[1].behavior, "left");
+  EXPECT_EQ(c.candidates[1].failure, "qp_failed");
+  EXPECT_EQ(c.candidates[1].reason, "d QP infeasible");
+  EXPECT_DOUBLE_EQ(c.candidates[1].cost, 20.0);
+  EXPECT_EQ(c.candidates[1].tail_removals, 1);
+  EXPECT_EQ(c.candidates[1].qps_solved, 4);
+  EXPECT_EQ(c.candidates[1].sequence, (std::vector<int>{0, 2}));
+  EXPECT_EQ(c.candidates[1].switch_layer, 0);
+  EXPECT_DOUBLE_EQ(c.candidates[0].selection_cost, 13.25);
+  EXPECT_TRUE(c.candidates[2].sequence.empty());
+  // The planner's agents, not the reconstruction (which would find 7 and 9 only, 9 at s = 980
+  // too but never 11, which is not in the poses).
+  EXPECT_FALSE(c.agents_reconstructed);
+  ASSERT_EQ(c.agents.size(), 3u);
+  EXPECT_EQ(c.agents[2].id, 11);
+  EXPECT_DOUBLE_EQ(c.agents[2].length, 4.5);
+  EXPECT_TRUE(c.agents[2].in_lane[0]);
+  EXPECT_TRUE(c.agents[2].in_lane[1]);
+  EXPECT_FALSE(c.agents[2].in_lane[2]);
+  EXPECT_TRUE(c.agents[2].ignored_in_current);  // in C, behind the ego (s0 = 1000)
+  EXPECT_FALSE(c.agents[0].ignored_in_current);
+  EXPECT_FALSE(c.agents[1].ignored_in_current);  // behind, but in L only
+  // Nothing left to excuse in the notes.
+  for (const std::string& n : e.notes) {
+    EXPECT_EQ(n.find("all voxels of a cycle: not in"), std::string::npos) << n;
+    EXPECT_EQ(n.find("candidates with cost"), std::string::npos) << n;
+    EXPECT_EQ(n.find("reconstructed"), std::string::npos) << n;
+  }
+}
+
+TEST(ReportData, MiniLogWithSceneExportDecodes) {
+  const Episode e = parse_episode(mini_log_with_scene(), "mini.jsonl", no_csv());
+  const Json d = Json::parse(report_data_json(e))["details"][0];
+  ASSERT_TRUE(d["vox"].is_string());
+  const auto vox = ints(d["vox"].get<std::string>(), false);
+  ASSERT_EQ(vox.size(), 4u * 11u);
+  // The L voxel: lane 2, layer 1, 400-900 ms, s - s0 = -14.5 .. 30.25 m, d 2..6 m, voxel 2,
+  // no front agent, rear agent 9.
+  EXPECT_EQ(std::vector<long long>(vox.begin() + 33, vox.end()),
+            (std::vector<long long>{2, 1, 400, 900, -14500, 30250, 2000, 6000, 2, -1, 9}));
+  ASSERT_EQ(d["cand"].size(), 3u);
+  const Json& left = d["cand"][1];
+  EXPECT_EQ(left["b"], "left");
+  EXPECT_EQ(left["f"], "qp_failed");
+  EXPECT_EQ(left["r"], "d QP infeasible");
+  EXPECT_EQ(left["layers"], 2);
+  EXPECT_EQ(left["tails"], 1);
+  EXPECT_EQ(left["qps"], 4);
+  EXPECT_EQ(left["sw"], 0);
+  EXPECT_EQ(ints(left["seq"].get<std::string>(), false), (std::vector<long long>{0, 2}));
+  EXPECT_NEAR(d["cand"][0]["sel"].get<double>(), 13.25, 1e-9);
+  const auto agents = ints(d["agents"].get<std::string>(), false);
+  ASSERT_EQ(agents.size(), 3u * 7u);
+  // Agent 11: s - s0 = -5 m, d 0.1 m, 14 m/s, 4.5 x 1.8 m, lanes R + C, ignored in C.
+  EXPECT_EQ(std::vector<long long>(agents.begin() + 14, agents.end()),
+            (std::vector<long long>{11, -5000, 100, 14000, 4500, 1800, 1 + 2 + 8}));
+  EXPECT_EQ(d["agents_reconstructed"], false);
+}
+
 TEST(ReportHtml, SelfContainedAndSafe) {
   const Episode e = parse_episode(kMiniLog, "mini.jsonl", no_csv());
   const std::string html = report_html(e);
@@ -479,6 +580,84 @@ TEST(ReportClosedLoop, CountsMatchTheLog) {
   EXPECT_EQ(ints(j["run"]["t"].get<std::string>(), true).size(), g.steps.size());
 }
 
+TEST(ReportClosedLoop, TheLogHasEveryCandidateAndVoxel) {
+  const Generated& g = generated();
+  EXPECT_EQ(g.header["log_voxels"], "all");
+  const Episode e = parse_episode(g.log, "episode_seed1.jsonl", no_csv());
+  std::size_t lane_change_cycles = 0;
+  for (std::size_t k = 0; k < g.cycles.size(); ++k) {
+    const Json& c = g.cycles[k];
+    const CycleView& v = e.cycles[k];
+    ASSERT_EQ(c["candidates"].size(), 3u) << k;
+    EXPECT_EQ(c["candidates"][0]["behavior"], "keep");
+    EXPECT_EQ(c["candidates"][1]["behavior"], "left");
+    EXPECT_EQ(c["candidates"][2]["behavior"], "right");
+    EXPECT_EQ(v.candidates.size(), 3u);
+    EXPECT_TRUE(v.has_all_voxels);
+    EXPECT_FALSE(v.agents_reconstructed);
+    EXPECT_EQ(v.agents.size(), c["agents"].size());
+    std::size_t voxels = 0;
+    for (const Json& layer : c["layers"]) voxels += layer["voxels"].size();
+    EXPECT_EQ(v.voxels.size(), voxels) << k;
+    // A successful chosen candidate: its logged sequence ("voxels", written from the sequence)
+    // is the chosen candidate's voxel indices looked up in the layers (written from all voxels).
+    if (c["status"] != "success" || c["fallback"].get<bool>()) continue;
+    const std::string behavior = c["behavior"].get<std::string>();
+    const Json* chosen = nullptr;
+    for (const Json& cand : c["candidates"])
+      if (cand["behavior"] == behavior) chosen = &cand;
+    ASSERT_NE(chosen, nullptr);
+    EXPECT_EQ((*chosen)["failure"], "none") << k;
+    const Json& ids = (*chosen)["sequence"]["voxels"];
+    ASSERT_EQ(ids.size(), c["voxels"].size()) << k;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const Json& box = c["voxels"][i];
+      const Json& layer = c["layers"][i];
+      ASSERT_EQ(layer["layer"], box["layer"]);
+      const Json* row = nullptr;
+      for (const Json& r : layer["voxels"])
+        if (r[0] == ids[i]) row = &r;
+      ASSERT_NE(row, nullptr) << k << " layer " << i;
+      EXPECT_EQ((*row)[1], box["lane"]) << k << " layer " << i;
+      EXPECT_DOUBLE_EQ((*row)[2].get<double>(), box["s"][0].get<double>()) << k << " layer " << i;
+      EXPECT_DOUBLE_EQ((*row)[3].get<double>(), box["s"][1].get<double>()) << k << " layer " << i;
+      EXPECT_DOUBLE_EQ((*row)[4].get<double>(), box["d"][0].get<double>()) << k << " layer " << i;
+      EXPECT_DOUBLE_EQ((*row)[5].get<double>(), box["d"][1].get<double>()) << k << " layer " << i;
+    }
+    if (behavior != "keep") ++lane_change_cycles;
+  }
+  EXPECT_GT(lane_change_cycles, 0u) << "seed 1 should change lanes within 20 s";
+}
+
+TEST(ReportClosedLoop, ChosenVoxelsOnlyLogIsSmallerAndSaysSo) {
+  ClosedLoopConfig config;
+  config.sim.vehicles = 12;
+  config.minutes = 4.0 / 60.0;
+  config.log_all_voxels = false;
+  PlannerController controller(*config.planner_params(), config);
+  std::ostringstream episode;
+  (void)run_closed_loop(config, 1, controller, &episode);
+  const std::string log = episode.str();
+  EXPECT_EQ(log.find("\"layers\""), std::string::npos);
+  EXPECT_NE(log.find("\"log_voxels\":\"chosen\""), std::string::npos);
+  EXPECT_NE(log.find("\"candidates\""), std::string::npos);
+  const Episode e = parse_episode(log, "episode_seed1.jsonl", no_csv());
+  ASSERT_FALSE(e.cycles.empty());
+  for (const CycleView& c : e.cycles) {
+    EXPECT_FALSE(c.has_all_voxels);
+    EXPECT_EQ(c.candidates.size(), 3u);
+  }
+  bool noted = false;
+  for (const std::string& n : e.notes) noted = noted || n.find("all voxels of a cycle") != std::string::npos;
+  EXPECT_TRUE(noted);
+  // The same first cycles with every voxel: more bytes.
+  config.log_all_voxels = true;
+  PlannerController again(*config.planner_params(), config);
+  std::ostringstream full;
+  (void)run_closed_loop(config, 1, again, &full);
+  EXPECT_GT(full.str().size(), log.size());
+}
+
 TEST(ReportClosedLoop, DeterministicHtmlAndFigures) {
   const Generated& g = generated();
   const Episode a = parse_episode(g.log, "episode_seed1.jsonl", no_csv());
@@ -497,7 +676,10 @@ TEST(ReportClosedLoop, FiguresHoldTheElementsOfTheCycle) {
   ASSERT_GE(cycle, 0);
   const Json& c = g.cycles[static_cast<std::size_t>(cycle)];
   const std::string st = st_dt_svg(e, cycle);
-  EXPECT_EQ(count_of(st, "class='voxel'"), c["voxels"].size());
+  std::size_t voxels = 0;
+  for (const Json& layer : c["layers"]) voxels += layer["voxels"].size();
+  EXPECT_EQ(count_of(st, "class='voxel'"), voxels);
+  EXPECT_EQ(count_of(st, "class='seq'"), c["voxels"].size());
   EXPECT_EQ(count_of(st, "class='corridor'"), c["corridor"].size());
   EXPECT_EQ(count_of(st, "class='plan'"), 3u + 1u);  // s(t) in three lanes, d(t)
   const std::string bev = birdseye_svg(e, cycle);

@@ -76,6 +76,9 @@ struct ClosedLoopConfig {
   double violation_tolerance = 1e-3; ///< Slack on the limits of the driven ego [SI].
   double settle_band = 1.0;         ///< Lane change counted within this of a lane centre [m].
   bool episode_log = true;          ///< Write the per-step / per-cycle episode log.
+  /// The episode log carries every voxel of each cycle's scene (true) or only those of the
+  /// chosen sequence (false: about a third of the bytes, see docs/viewer.md).
+  bool log_all_voxels = true;
 
   /// The planner parameters this configuration runs with (method + overrides above);
   /// nullopt for an unknown method.
@@ -122,6 +125,41 @@ struct LogBox {
   double s_lo = 0.0, s_hi = 0.0, d_lo = 0.0, d_hi = 0.0; ///< [m]
 };
 
+/// A voxel of the cycle's scene (PlanResult::voxels), in the ego lane's Frenet frame.
+struct LogVoxel {
+  char lane = 'C';   ///< 'R', 'C' or 'L'.
+  int index = 0;     ///< Position within its layer (what LogCandidate::sequence refers to).
+  double s_lo = 0.0, s_hi = 0.0, d_lo = 0.0, d_hi = 0.0; ///< Ego-centre bounds [m].
+  int front_agent = -1, rear_agent = -1; ///< Ids of the agents bounding it (-1 none).
+};
+
+/// One time layer of voxels.
+struct LogLayer {
+  int layer = 0;
+  double lt = 0.0, ut = 0.0;     ///< [s]
+  std::vector<LogVoxel> voxels;  ///< Every lane, sorted by lane then s.
+};
+
+/// One behaviour's attempt (PlanResult::candidates).
+struct LogCandidate {
+  std::string behavior;          ///< "keep", "left", "right".
+  std::string failure;           ///< to_string(CandidateFailure); "none" = succeeded.
+  std::string reason;            ///< Detail of the last failure.
+  double cost = 0.0;             ///< Sequence cost (edge costs of the used part) [cost units].
+  double selection_cost = 0.0;   ///< What selection compared [cost units].
+  int layers_used = 0, tail_removals = 0, qps_solved = 0;
+  std::vector<int> sequence;     ///< Voxel index per layer; empty: no sequence found.
+  int switch_layer = -1;         ///< Layer where the sequence leaves the current lane, -1 none.
+};
+
+/// An agent as the planner's scene has it (Frenet frame of the ego lane, at the instant).
+struct LogAgent {
+  int id = 0;
+  double s = 0.0, d = 0.0, speed = 0.0;  ///< [m], [m], speed along s [m/s]
+  double length = 0.0, width = 0.0;      ///< [m]
+  int lanes = 0;                         ///< Lanes it occupies: 1 R, 2 C, 4 L.
+};
+
 /// What one planning cycle did (one row of the cycle CSV; detail for the episode log).
 struct CycleRecord {
   long step = 0;           ///< Simulation step of the planning instant.
@@ -144,6 +182,9 @@ struct CycleRecord {
   std::vector<std::array<double, 6>> trajectory;
   std::vector<LogBox> corridor; ///< Corridor segments of the chosen behaviour.
   std::vector<LogBox> voxels;   ///< Voxels of its sequence.
+  std::vector<LogCandidate> candidates; ///< Every behaviour, in Behavior order.
+  std::vector<LogLayer> layers; ///< Every voxel of the cycle.
+  std::vector<LogAgent> agents; ///< The scene's agents.
 };
 
 /// Drives the ego and reports what it did. The planner implementation is PlannerController;
@@ -228,7 +269,8 @@ struct RunOutput {
 
 /// One run with the given controller. When `episode` is set, the episode log is written to it
 /// as JSON lines (a header, then per step every vehicle's pose, per cycle the trajectory,
-/// corridor and voxels; no timings, so a seeded run writes the same bytes every time).
+/// corridor, the chosen sequence's voxels, every candidate, the scene's agents and every voxel
+/// (config.log_all_voxels); no timings, so a seeded run writes the same bytes every time).
 /// `progress` (if set) is incremented once per simulated step.
 /// @throws std::invalid_argument for an unknown method or invalid scenario.
 [[nodiscard]] RunOutput run_closed_loop(const ClosedLoopConfig& config, std::uint64_t seed,
