@@ -136,6 +136,8 @@
   // ---------------------------------------------------------------- small helpers
   function el(id) { return document.getElementById(id); }
   function fmt(v, n) { return (Math.abs(v) < 0.5 * Math.pow(10, -n) ? 0 : v).toFixed(n); }
+  // Five significant digits: candidate costs are compared in their small differences.
+  function sig(v) { return v === 0 ? "0" : Math.abs(v) >= 1e5 ? v.toFixed(0) : v.toPrecision(5); }
   function esc(s) {
     return String(s).replace(/&/g, "&amp;").replace(/</g, "&lt;").replace(/>/g, "&gt;").replace(/"/g, "&quot;");
   }
@@ -469,8 +471,8 @@
       var isChosen = k.b === chosen && !cycles.fallback[c] && k.f === "none";
       var seq = k.seq ? k.seq.split(",").join(" ") : "-";
       rows.push("<tr class='cand-row" + (isChosen ? " chosen" : "") + "'><td>" + esc(k.b) + (isChosen ? " (chosen)" : "") + "</td><td>" +
-                (k.f === "none" ? "ok" : esc(k.f)) + "</td><td class='num'>" + (k.f === "no_lane" ? "-" : fmt(k.cost, 3)) + "</td><td class='num'>" +
-                (k.f === "no_lane" ? "-" : fmt(k.sel, 3)) + "</td><td class='num'>" + k.layers + "</td><td class='num'>" + k.tails + "</td><td class='num'>" +
+                (k.f === "none" ? "ok" : esc(k.f)) + "</td><td class='num'>" + (k.f === "no_lane" ? "-" : sig(k.cost)) + "</td><td class='num'>" +
+                (k.f === "no_lane" ? "-" : sig(k.sel)) + "</td><td class='num'>" + k.layers + "</td><td class='num'>" + k.tails + "</td><td class='num'>" +
                 k.qps + "</td><td class='mono'>" + esc(seq) + (k.sw >= 0 ? " (switch after layer " + k.sw + ")" : "") + "</td><td class='reason'>" + esc(k.r) + "</td></tr>");
     });
     rows.push("</table>");
@@ -683,6 +685,16 @@
     state.timer = null;
   }
   function restart() { if (state.playing) { pause(); play(); } }
+  // A lane change the planner tried and gave up on (not one the road does not offer): what a
+  // reader asks "why did it not change lanes here?" about. Needs the candidates (plan results,
+  // episode logs with candidates).
+  var REFUSED = { no_sequence: 1, qp_failed: 1, verification_failed: 1 };
+  function refusedLaneChange(c) {
+    var k = detailIndex[c];
+    var cand = k === undefined ? null : D.details[k].cand;
+    return !!cand && cand.some(function (q) { return q.b !== "keep" && REFUSED[q.f] === 1; });
+  }
+
   function findCycle(from, pred) {
     for (var c = from + 1; c < cycles.n; ++c) if (pred(c)) return c;
     return -1;
@@ -708,6 +720,11 @@
     el("next-failure").addEventListener("click", function () {
       pause();
       var c = findCycle(state.cycle, function (k) { return cycles.status[k] !== "success"; });
+      if (c >= 0) setCycle(c);
+    });
+    el("next-refused").addEventListener("click", function () {
+      pause();
+      var c = findCycle(state.cycle, refusedLaneChange);
       if (c >= 0) setCycle(c);
     });
     document.addEventListener("keydown", function (ev) {
@@ -749,6 +766,17 @@
     out.run_curves = count("#run-speed .run-curve");
     out.lane_change_marks = count("#run-speed .lane-change");
     out.time_points = count("#run-time .time-points");
+    var refused = [];
+    for (var rc = 0; rc < cycles.n; ++rc) if (refusedLaneChange(rc)) refused.push(rc);
+    out.refused_lane_changes = refused.length;
+    // The button from the start lands on the first of them.
+    var before = state.cycle, frameBefore = state.frame;
+    state.cycle = -1;
+    el("next-refused").click();
+    out.next_refused = refused.length ? state.cycle : -1;
+    state.cycle = before;
+    renderCycle();
+    setFrame(frameBefore, true);
     // Through the controls a reader uses: the Play button, then pause, one step, the slider.
     el("play").click();
     out.playing = state.playing;

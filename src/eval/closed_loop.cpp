@@ -299,10 +299,11 @@ void put_scene(std::string& out, const CycleRecord& r, bool all_voxels) {
     put_string(out, c.failure);
     out += ",\"reason\":";
     put_string(out, c.reason);
+    // Six decimals: selection between candidates is often decided below 1e-3.
     out += ",\"cost\":";
-    put(out, c.cost);
+    put(out, c.cost, 6);
     out += ",\"selection_cost\":";
-    put(out, c.selection_cost);
+    put(out, c.selection_cost, 6);
     out += ",\"layers_used\":" + std::to_string(c.layers_used) +
            ",\"tail_removals\":" + std::to_string(c.tail_removals) +
            ",\"qps_solved\":" + std::to_string(c.qps_solved) + ",\"sequence\":";

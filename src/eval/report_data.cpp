@@ -243,8 +243,8 @@ void write_detail(Out& o, const CycleView& c, int index) {
       kv_str(o, "b", k.behavior);
       kv_str(o, "f", k.failure);
       kv_str(o, "r", k.reason);
-      kv_num(o, "cost", k.cost, 4);
-      kv_num(o, "sel", k.selection_cost, 4);
+      kv_num(o, "cost", k.cost, 6);  // selection is often decided below 1e-3
+      kv_num(o, "sel", k.selection_cost, 6);
       kv_int(o, "layers", k.layers_used);
       kv_int(o, "tails", k.tail_removals);
       kv_int(o, "qps", k.qps_solved);

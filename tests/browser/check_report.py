@@ -144,6 +144,14 @@ def settled_lane_changes(header, steps):
     return n
 
 
+REFUSED = {"no_sequence", "qp_failed", "verification_failed"}
+
+
+def refused(candidates):
+    """A lane change tried and given up on (the viewer's "next refused lane change")."""
+    return any(c["behavior"] != "keep" and c["failure"] in REFUSED for c in candidates)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--asvp", required=True)
@@ -208,6 +216,9 @@ def main():
         check(r["trajectory"] == (1 if cyc["trajectory"] else 0), "the planned trajectory is drawn")
         check(r["profiles"] == 6 and r["limits"] == 12, "six profiles with their limits")
         check(r["run_curves"] == 2, "ego longitudinal and lateral speed over the run")
+        ref = [i for i, c in enumerate(cycles) if refused(c["candidates"])]
+        check(r["refused_lane_changes"] == len(ref), "cycles with a refused lane change %d == %d in the log" % (r["refused_lane_changes"], len(ref)))
+        check(r["next_refused"] == (ref[0] if ref else -1), "'next refused lane change' from the start goes to cycle %s" % (ref[:1] or "none"))
         lc = settled_lane_changes(header, steps)
         check(r["lane_change_marks"] == 2 * lc, "lane changes marked %d == 2 x %d settled in the log" % (r["lane_change_marks"], lc))
         check(r["ok"], "the page's own verdict")
@@ -238,6 +249,7 @@ def main():
         check(r["corridor"] == len(plan["corridor"]["segments"]), "corridor boxes drawn")
         check(r["vehicles"] == len(plan["scene"]["agents"]) + 1, "vehicles drawn %d == agents + ego %d" % (r["vehicles"], len(plan["scene"]["agents"]) + 1))
         check(r["candidates"] == 3, "three candidates listed")
+        check(r["refused_lane_changes"] == (1 if refused(plan["candidates"]) else 0), "a refused lane change counted when there is one")
         # One footprint per (agent, lane it occupies); those the C voxels leave out are drawn too.
         occ = sum(len(ag["in_lane"]) for ag in plan["scene"]["agents"])
         check(r["agent_occupancies"] == occ, "agent occupancies drawn %d == lane memberships %d" % (r["agent_occupancies"], occ))
