@@ -247,6 +247,7 @@ std::string header_line(const sim::Simulator& sim, const ClosedLoopConfig& confi
   out += ",\"trajectory_fields\":[\"t\",\"x\",\"y\",\"speed\",\"s\",\"d\"]";
   out += ",\"voxel_fields\":[\"index\",\"lane\",\"s_lo\",\"s_hi\",\"d_lo\",\"d_hi\",\"front_agent\","
          "\"rear_agent\"]";
+  out += ",\"derivative_fields\":[\"s_dot\",\"d_dot\",\"s_ddot\",\"d_ddot\",\"s_jerk\",\"d_jerk\"]";
   out += ",\"agent_fields\":[\"id\",\"s\",\"d\",\"speed\",\"length\",\"width\",\"lanes\"]";
   out += std::string(",\"log_voxels\":") + (config.log_all_voxels ? "\"all\"" : "\"chosen\"");
   out += ",\"vehicles\":[";
@@ -388,7 +389,23 @@ std::string cycle_line(const CycleRecord& r, bool all_voxels) {
     }
     out += ']';
   }
-  out += "],\"corridor\":[";
+  out += ']';
+  // The exact derivatives of the samples (the viewer's profiles; finite differences of mm
+  // positions 0.2 s apart would add ~0.1 m/s^3 of noise to the jerk).
+  if (!r.derivatives.empty() && r.derivatives.size() == r.trajectory.size()) {
+    out += ",\"derivatives\":[";
+    for (std::size_t i = 0; i < r.derivatives.size(); ++i) {
+      if (i) out += ',';
+      out += '[';
+      for (std::size_t k = 0; k < 6; ++k) {
+        if (k) out += ',';
+        put(out, r.derivatives[i][k]);
+      }
+      out += ']';
+    }
+    out += ']';
+  }
+  out += ",\"corridor\":[";
   for (std::size_t i = 0; i < r.corridor.size(); ++i) {
     if (i) out += ',';
     put_box(out, r.corridor[i]);
@@ -542,6 +559,7 @@ RunOutput run_closed_loop(const ClosedLoopConfig& config, sim::Simulator& sim,
       prev_behavior = rec.behavior;
       if (log) *episode << cycle_line(rec, config.log_all_voxels);
       rec.trajectory.clear();
+      rec.derivatives.clear();
       rec.corridor.clear();
       rec.voxels.clear();
       rec.candidates.clear();

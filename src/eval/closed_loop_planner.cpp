@@ -179,6 +179,7 @@ sim::EgoCommand PlannerController::plan(const sim::SimSnapshot& snapshot, CycleR
     }
     for (const TrajectoryPoint& p : trajectory.sample(0.2)) {
       record.trajectory.push_back({p.t, p.x, p.y, p.speed, p.s, p.d});
+      record.derivatives.push_back({p.s_dot, p.d_dot, p.s_ddot, p.d_ddot, p.s_jerk, p.d_jerk});
     }
     if (!result.fallback) {
       const Candidate& chosen = result.candidates[static_cast<std::size_t>(result.behavior)];

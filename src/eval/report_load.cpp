@@ -245,6 +245,7 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
   std::vector<std::string> traj_fields{"t", "x", "y", "speed", "s", "d"};
   std::vector<std::string> voxel_fields{"index", "lane", "s_lo", "s_hi", "d_lo", "d_hi", "front_agent", "rear_agent"};
   std::vector<std::string> agent_fields{"id", "s", "d", "speed", "length", "width", "lanes"};
+  std::vector<std::string> derivative_fields{"s_dot", "d_dot", "s_ddot", "d_ddot", "s_jerk", "d_jerk"};
   bool see_behind = true;
   std::string method = "asvp";
   double speed_limit = 20.0;
@@ -290,6 +291,7 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
       if (const auto it = j.find("trajectory_fields"); it != j.end() && it->is_array()) traj_fields = it->get<std::vector<std::string>>();
       if (const auto it = j.find("voxel_fields"); it != j.end() && it->is_array()) voxel_fields = it->get<std::vector<std::string>>();
       if (const auto it = j.find("agent_fields"); it != j.end() && it->is_array()) agent_fields = it->get<std::vector<std::string>>();
+      if (const auto it = j.find("derivative_fields"); it != j.end() && it->is_array()) derivative_fields = it->get<std::vector<std::string>>();
       if (const auto it = j.find("vehicles"); it != j.end() && it->is_array()) {
         for (const Json& v : *it) {
           const int k = vehicle_index(integer(v, "id"));
@@ -377,6 +379,32 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
           }
           c.trajectory.push_back(s);
         }
+      }
+      // Exact derivatives in rows of their own, one per sample (logs since they were added).
+      if (const auto it = j.find("derivatives"); !derivs && it != j.end() && it->is_array() &&
+                                                 it->size() == c.trajectory.size() && !c.trajectory.empty()) {
+        bool all = true;
+        for (const char* k : {"s_dot", "d_dot", "s_ddot", "d_ddot", "s_jerk", "d_jerk"})
+          all = all && std::find(derivative_fields.begin(), derivative_fields.end(), k) != derivative_fields.end();
+        for (std::size_t i = 0; all && i < it->size(); ++i) {
+          const Json& row = (*it)[i];
+          if (!row.is_array() || row.size() < derivative_fields.size()) {
+            all = false;
+            break;
+          }
+          Sample& s = c.trajectory[i];
+          for (std::size_t k = 0; k < derivative_fields.size(); ++k) {
+            const std::string& fld = derivative_fields[k];
+            const double v = num(row[k]);
+            if (fld == "s_dot") s.s_dot = v;
+            else if (fld == "d_dot") s.d_dot = v;
+            else if (fld == "s_ddot") s.s_ddot = v;
+            else if (fld == "d_ddot") s.d_ddot = v;
+            else if (fld == "s_jerk") s.s_jerk = v;
+            else if (fld == "d_jerk") s.d_jerk = v;
+          }
+        }
+        derivs = all;
       }
       c.exact_derivatives = derivs && !c.trajectory.empty();
       if (!c.exact_derivatives) finite_difference_derivatives(c.trajectory);

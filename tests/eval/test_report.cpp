@@ -308,6 +308,37 @@ TEST(ReportData, MiniLogWithSceneExportDecodes) {
   EXPECT_EQ(d["agents_reconstructed"], false);
 }
 
+TEST(ReportLoad, MiniLogWithExactDerivatives) {
+  std::string log = kMiniLog;
+  const std::string fields = "\"trajectory_fields\":[\"t\",\"x\",\"y\",\"speed\",\"s\",\"d\"]";
+  log.replace(log.find(fields), fields.size(),
+              fields + R"(,"derivative_fields":["s_dot","d_dot","s_ddot","d_ddot","s_jerk","d_jerk"])");
+  const std::string traj_end = "[0.400,106.000,4.000,15.000,1006.000,0.000]]";
+  log.insert(log.find(traj_end) + traj_end.size(),
+             R"(,"derivatives":[[15.000,0.000,0.500,0.010,-1.250,0.020],[15.100,0.002,0.480,0.012,-1.200,0.030],[15.196,0.004,0.460,0.014,-1.150,-2.000]])");
+  const Episode e = parse_episode(log, "mini.jsonl", no_csv());
+  const CycleView& c = e.cycles[0];
+  ASSERT_EQ(c.trajectory.size(), 3u);
+  EXPECT_TRUE(c.exact_derivatives);
+  EXPECT_DOUBLE_EQ(c.trajectory[1].s_dot, 15.1);
+  EXPECT_DOUBLE_EQ(c.trajectory[2].s_ddot, 0.46);
+  EXPECT_DOUBLE_EQ(c.trajectory[0].s_jerk, -1.25);
+  EXPECT_DOUBLE_EQ(c.trajectory[2].d_jerk, -2.0);
+  // Not the finite differences of s (which give 15 m/s everywhere).
+  const Json d = Json::parse(report_data_json(e))["details"][0];
+  EXPECT_EQ(d["exact"], true);
+  EXPECT_EQ(ints(d["traj"][3].get<std::string>(), true), (std::vector<long long>{15000, 15100, 15196}));
+  EXPECT_EQ(ints(d["traj"][8].get<std::string>(), true), (std::vector<long long>{2, 3, -200}));  // d_jerk [cm/s^3]
+  for (const std::string& n : e.notes) EXPECT_EQ(n.find("finite differences"), std::string::npos) << n;
+  // A row count that does not match the samples: back to finite differences.
+  std::string short_log = log;
+  const std::string last_row = R"(,[15.196,0.004,0.460,0.014,-1.150,-2.000])";
+  short_log.erase(short_log.find(last_row), last_row.size());
+  const Episode f = parse_episode(short_log, "mini.jsonl", no_csv());
+  EXPECT_FALSE(f.cycles[0].exact_derivatives);
+  EXPECT_NEAR(f.cycles[0].trajectory[1].s_dot, 15.0, 1e-12);
+}
+
 TEST(ReportHtml, SelfContainedAndSafe) {
   const Episode e = parse_episode(kMiniLog, "mini.jsonl", no_csv());
   const std::string html = report_html(e);
@@ -627,6 +658,32 @@ TEST(ReportClosedLoop, TheLogHasEveryCandidateAndVoxel) {
     if (behavior != "keep") ++lane_change_cycles;
   }
   EXPECT_GT(lane_change_cycles, 0u) << "seed 1 should change lanes within 20 s";
+}
+
+TEST(ReportClosedLoop, TheLogHasExactDerivativesThatMatchItsSamples) {
+  const Generated& g = generated();
+  const Episode e = parse_episode(g.log, "episode_seed1.jsonl", no_csv());
+  std::size_t compared = 0;
+  for (std::size_t k = 0; k < g.cycles.size(); ++k) {
+    const Json& c = g.cycles[k];
+    if (c["trajectory"].empty()) continue;
+    ASSERT_EQ(c["derivatives"].size(), c["trajectory"].size()) << k;
+    EXPECT_TRUE(e.cycles[k].exact_derivatives) << k;
+    // The logged speeds against central differences of the logged s and d, 0.2 s apart: the
+    // difference quotient is off by h^2 |jerk| / 6 <= 0.04 * 2 / 6 m/s, plus the rounding of
+    // the mm positions.
+    const Json& tr = c["trajectory"];
+    for (std::size_t i = 1; i + 1 < tr.size(); ++i) {
+      const double h = tr[i + 1][0].get<double>() - tr[i - 1][0].get<double>();
+      if (std::abs(h - 0.4) > 1e-6) continue;
+      const double s_fd = (tr[i + 1][4].get<double>() - tr[i - 1][4].get<double>()) / h;
+      const double d_fd = (tr[i + 1][5].get<double>() - tr[i - 1][5].get<double>()) / h;
+      EXPECT_NEAR(c["derivatives"][i][0].get<double>(), s_fd, 0.02) << k << " sample " << i;
+      EXPECT_NEAR(c["derivatives"][i][1].get<double>(), d_fd, 0.02) << k << " sample " << i;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 1000u);
 }
 
 TEST(ReportClosedLoop, ChosenVoxelsOnlyLogIsSmallerAndSaysSo) {

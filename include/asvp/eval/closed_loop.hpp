@@ -180,6 +180,9 @@ struct CycleRecord {
   double ref_x0 = 0.0, ref_y0 = 0.0, ref_heading = 0.0; ///< Reference line start (s = 0, d = 0).
   /// Trajectory samples every 0.2 s: t, x, y, speed, s, d.
   std::vector<std::array<double, 6>> trajectory;
+  /// Per trajectory sample, exact: s_dot, d_dot [m/s], s_ddot, d_ddot [m/s^2], s_jerk,
+  /// d_jerk [m/s^3] (empty: not known).
+  std::vector<std::array<double, 6>> derivatives;
   std::vector<LogBox> corridor; ///< Corridor segments of the chosen behaviour.
   std::vector<LogBox> voxels;   ///< Voxels of its sequence.
   std::vector<LogCandidate> candidates; ///< Every behaviour, in Behavior order.
