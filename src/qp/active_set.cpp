@@ -277,7 +277,18 @@ void ActiveSetSolver::load_constraints(const QpProblem& p) {
     }
     const int c_lo = lo > -kInf ? append(m_eq_rows + i, 1.0, lo, 1, i) : -1;
     const int c_up = up < kInf ? append(m_eq_rows + i, -1.0, up, 2, i) : -1;
-    scan_.push_back({static_cast<int>(m_eq_rows + i), c_lo, c_up});
+    const auto row = static_cast<std::size_t>(m_eq_rows + i);
+    ScanRow entry;
+    entry.row = static_cast<int>(row);
+    entry.c_lo = c_lo;
+    entry.c_up = c_up;
+    entry.begin = row_start_[row];
+    entry.end = row_start_[row + 1];
+    entry.first_col = entry.begin < entry.end ? row_index_[static_cast<std::size_t>(entry.begin)]
+                                              : static_cast<int>(n);
+    entry.last_col =
+        entry.begin < entry.end ? row_index_[static_cast<std::size_t>(entry.end) - 1] : -1;
+    scan_.push_back(entry);
   }
   in_state_.assign(static_cast<std::size_t>(m_i), kInactive);
 }
@@ -783,20 +794,37 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, Structure* known, QpSolution& 
       }
       return true;
     };
-    for (const auto& [row, c_lo, c_up] : scan_) {
-      // a'x changes only for rows touching a variable that moved since the last scan.
-      const auto rs = static_cast<std::size_t>(row);
-      const auto begin = static_cast<std::size_t>(row_start_[rs]);
-      const auto end = static_cast<std::size_t>(row_start_[rs + 1]);
-      if (begin < end && row_index_[end - 1] >= dirty_lo_ && row_index_[begin] < dirty_hi_) {
-        row_ax_(row) = dot_row(row, x_);
+    // a'x changes only for rows touching a variable that moved since the last scan; the
+    // product is dot_row()'s, inline.
+    const int* idx = row_index_.data();
+    const double* val = row_value_.data();
+    const double* xv = x_.data();
+    const double* rhs = con_rhs_.data();
+    double* row_ax = row_ax_.data();
+    for (const ScanRow& e : scan_) {
+      double ax = row_ax[e.row];
+      if (e.last_col >= dirty_lo_ && e.first_col < dirty_hi_) {
+        double sum = 0.0;
+        for (int k = e.begin; k < e.end; ++k) {
+          sum += val[k] * xv[idx[k]];
+        }
+        ax = sum;
+        row_ax[e.row] = sum;
       }
-      const double ax = row_ax_(row);
-      const double s_lo = c_lo >= 0 ? ax - con_rhs_(c_lo) : 0.0;
-      const double s_up = c_up >= 0 ? -ax - con_rhs_(c_up) : 0.0;
-      if (!consider(c_lo, s_lo) || !consider(c_up, s_up)) {
-        report_iterations();
-        return QpStatus::kInfeasible;
+      // Most sides are satisfied: consider() only for the others (NaN included).
+      if (e.c_lo >= 0) {
+        const double s_lo = ax - rhs[e.c_lo];
+        if (!(s_lo >= 0.0) && !consider(e.c_lo, s_lo)) {
+          report_iterations();
+          return QpStatus::kInfeasible;
+        }
+      }
+      if (e.c_up >= 0) {
+        const double s_up = -ax - rhs[e.c_up];
+        if (!(s_up >= 0.0) && !consider(e.c_up, s_up)) {
+          report_iterations();
+          return QpStatus::kInfeasible;
+        }
       }
     }
     dirty_lo_ = n;
@@ -934,26 +962,24 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, Structure* known, QpSolution& 
 }
 
 double ActiveSetSolver::max_violation(const QpProblem& p) {
-  // QpProblem::max_violation(x_) (same products, same order), into the solver's storage.
+  // QpProblem::max_violation(x_) on the sparse copy of the rows (the equality rows first, then
+  // the inequality rows): each a'x sums the same non-zero products in the same column order as
+  // the dense product, which only adds exact zeros, so the values are the same.
   double worst = 0.0;
-  if (p.eq_matrix.rows() > 0) {
-    ax_eq_.noalias() = p.eq_matrix * x_;
-    for (Index i = 0; i < ax_eq_.size(); ++i) {
-      const double r = std::abs(ax_eq_(i) - p.eq_rhs(i));
-      if (std::isnan(r)) {
-        return kInf;
-      }
-      worst = std::max(worst, r);
+  const Index m_eq_rows = p.eq_matrix.rows();
+  for (Index i = 0; i < m_eq_rows; ++i) {
+    const double r = std::abs(dot_row(i, x_) - p.eq_rhs(i));
+    if (std::isnan(r)) {
+      return kInf;
     }
+    worst = std::max(worst, r);
   }
-  if (p.in_matrix.rows() > 0) {
-    ax_in_.noalias() = p.in_matrix * x_;
-    for (Index i = 0; i < ax_in_.size(); ++i) {
-      if (std::isnan(ax_in_(i))) {
-        return kInf;
-      }
-      worst = std::max(worst, std::max(p.in_lower(i) - ax_in_(i), ax_in_(i) - p.in_upper(i)));
+  for (Index i = 0; i < p.in_matrix.rows(); ++i) {
+    const double ax = dot_row(m_eq_rows + i, x_);
+    if (std::isnan(ax)) {
+      return kInf;
     }
+    worst = std::max(worst, std::max(p.in_lower(i) - ax, ax - p.in_upper(i)));
   }
   return worst;
 }

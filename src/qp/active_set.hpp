@@ -62,6 +62,17 @@ private:
     int side = 0;
     int row = 0;
   };
+  /// An inequality row to scan for violations: everything the scan reads about it, in one
+  /// place (the scan visits every row once per added constraint).
+  struct ScanRow {
+    int row = 0;        ///< stored row
+    int c_lo = -1;      ///< constraint id of its lower side (-1: none)
+    int c_up = -1;      ///< constraint id of its upper side (-1: none)
+    int begin = 0;      ///< its non-zeros in row_index_ / row_value_: [begin, end)
+    int end = 0;
+    int first_col = 0;  ///< first and last column with a non-zero (n and -1 for a zero row)
+    int last_col = -1;
+  };
   /// Everything a structure determines (see the class comment).
   struct Structure {
     // The key.
@@ -75,7 +86,7 @@ private:
     std::vector<double> con_sign;
     std::vector<RhsSource> con_src;
     Eigen::VectorXd con_norm1, con_inv_norm2;
-    std::vector<std::array<int, 3>> scan;
+    std::vector<ScanRow> scan;
     // J = L^{-T} after factorize().
     Eigen::MatrixXd j0;
     std::vector<Eigen::Index> col_lo0, col_hi0;
@@ -145,8 +156,7 @@ private:
   Eigen::VectorXd con_rhs_;     ///< b (sign included)
   Eigen::VectorXd con_norm1_;   ///< |a|_1 (round-off scale)
   Eigen::VectorXd con_inv_norm2_; ///< 1 / |a|_2 (0 for a zero row)
-  /// Inequality rows to scan: stored row, id of its lower side and of its upper side (-1: none).
-  std::vector<std::array<int, 3>> scan_;
+  std::vector<ScanRow> scan_;
 
   // Factorisation and iterates.
   Eigen::MatrixXd j_;  ///< J, n x n
