@@ -1,6 +1,6 @@
 #pragma once
 /// @file emergency.hpp
-/// The fallback that is always available: brake in lane within the acceleration and jerk
+/// The fallback that is always available: brake in lane at the emergency deceleration and jerk
 /// limits while the lateral speed is brought to zero.
 
 #include <memory>
@@ -29,7 +29,8 @@ struct StopProfile {
 [[nodiscard]] StopProfile stop_profile(double v0, double a0, double a_max, double j_max);
 
 /// The emergency trajectory from `initial` on `reference`, lasting `horizon` (at least until
-/// standstill on both axes): s by stop_profile with the longitudinal limits, d by
+/// standstill on both axes): s by stop_profile with params.emergency_decel and
+/// params.emergency_jerk (a braking reserve beyond a_s_max / j_s_max), d by
 /// stop_profile of the lateral speed with the lateral limits; represented exactly as a
 /// piecewise quintic Bezier.
 [[nodiscard]] Trajectory emergency_trajectory(const FrenetState& initial,

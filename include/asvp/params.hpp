@@ -66,6 +66,11 @@ struct PlannerParams {
   double v_d_max = 2.0; ///< Lateral speed limit [m/s].
   double a_d_max = 2.0; ///< Lateral acceleration limit [m/s^2].
   double j_d_max = 2.0; ///< Lateral jerk limit [m/s^3].
+  /// Deceleration of the emergency stop (the fallback) [m/s^2]: a braking reserve beyond the
+  /// comfort limit a_s_max, which a planner that stops at 2 m/s^2 behind a leader braking at
+  /// 6 m/s^2 would not have. Set it to a_s_max for a fallback within the planning limits.
+  double emergency_decel = 6.0;
+  double emergency_jerk = 10.0; ///< Jerk of the emergency stop's braking ramp [m/s^3].
   double curvature_max = 0.16; ///< Curvature limit checked in verification [1/m].
   /// Curvature is only checked where the planned speed is at least this [m/s]: at standstill a
   /// lateral creep has unbounded curvature that no controller would follow.
@@ -118,6 +123,13 @@ struct PlannerParams {
   double rear_overhang = 1.10;  ///< Rear bumper behind the rear axle [m].
   /// An agent occupies every lane its footprint overlaps laterally by more than this [m].
   double lane_overlap_min = 0.3;
+  /// Longest lateral motion predicted for an agent moving sideways [s]: such an agent keeps its
+  /// lateral speed until it reaches the next lane centre in its direction of motion or this
+  /// time has passed, and occupies a lane from the moment its footprint would overlap it.
+  /// 0 = every agent keeps its d (the paper's constant-velocity prediction along the lane).
+  double lateral_prediction_time = 3.0;
+  /// Agents moving sideways slower than this keep their d (perception noise on headings) [m/s].
+  double lateral_prediction_min_speed = 0.5;
 
   // --- numerics
   QpBackend qp_backend = QpBackend::kActiveSet; ///< Which solver solves the axis QPs.

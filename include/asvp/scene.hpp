@@ -4,6 +4,7 @@
 /// conversion works on. Built by the planner from a PlanningInput (see planner.hpp); tests and
 /// tools may also build one directly.
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -30,19 +31,29 @@ struct LaneBand {
   Interval d;           ///< Lateral extent of the lane (its two boundaries) [m].
 };
 
-/// An agent in the Frenet frame, predicted at constant speed along the reference line.
+/// An agent in the Frenet frame, predicted at constant speed along the reference line and,
+/// when it moves sideways, at constant lateral speed for `lateral_time` (then at constant d).
 struct FrenetAgent {
   int id = 0;           ///< Caller's id.
   int input_index = 0;  ///< Index in PlanningInput::agents.
   double s = 0.0;       ///< Centre arc length at t = 0 [m].
-  double d = 0.0;       ///< Centre lateral offset [m].
+  double d = 0.0;       ///< Centre lateral offset at t = 0 [m].
   double speed = 0.0;   ///< Speed along s, constant in prediction [m/s].
+  double d_speed = 0.0;      ///< Predicted lateral speed [m/s]; 0 = keeps d.
+  double lateral_time = 0.0; ///< How long the lateral motion lasts [s].
   double length = 5.0;  ///< [m]
   double width = 2.0;   ///< [m]
   std::array<bool, 3> in_lane{false, false, false}; ///< Occupies R / C / L (indexed by LaneTag).
+  /// Time from which the agent occupies R / C / L when in_lane is set [s]: 0 for a lane it is
+  /// in at t = 0, the predicted entry time for a lane it moves into.
+  std::array<double, 3> lane_from{0.0, 0.0, 0.0};
 
   /// Centre position at time t under constant-velocity prediction [m].
   [[nodiscard]] double s_at(double t) const { return s + speed * t; }
+  /// Centre lateral offset at time t >= 0 [m].
+  [[nodiscard]] double d_at(double t) const {
+    return d_speed == 0.0 ? d : d + d_speed * std::clamp(t, 0.0, lateral_time);
+  }
 };
 
 /// Everything the voxel stages need, in one value.

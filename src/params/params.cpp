@@ -54,6 +54,8 @@ std::optional<ParamError> PlannerParams::validate() const {
       {"v_d_max", v_d_max, true},
       {"a_d_max", a_d_max, true},
       {"j_d_max", j_d_max, true},
+      {"emergency_decel", emergency_decel, true},
+      {"emergency_jerk", emergency_jerk, true},
       {"curvature_max", curvature_max, true},
       {"curvature_check_min_speed", curvature_check_min_speed, false},
       {"response_time", response_time, false},
@@ -76,6 +78,8 @@ std::optional<ParamError> PlannerParams::validate() const {
       {"front_overhang", front_overhang, false},
       {"rear_overhang", rear_overhang, false},
       {"lane_overlap_min", lane_overlap_min, false},
+      {"lateral_prediction_time", lateral_prediction_time, false},
+      {"lateral_prediction_min_speed", lateral_prediction_min_speed, false},
       {"verification_tolerance", verification_tolerance, true},
       {"verification_dt", verification_dt, true},
   };

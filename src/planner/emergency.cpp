@@ -152,7 +152,8 @@ Trajectory emergency_trajectory(const FrenetState& initial,
       !std::isfinite(initial.d_dot) || !std::isfinite(initial.d_ddot)) {
     return {};
   }
-  const StopProfile lon = stop_profile(initial.s_dot, initial.s_ddot, params.a_s_max, params.j_s_max);
+  const StopProfile lon =
+      stop_profile(initial.s_dot, initial.s_ddot, params.emergency_decel, params.emergency_jerk);
   const StopProfile lat = stop_profile(initial.d_dot, initial.d_ddot, params.a_d_max, params.j_d_max);
   const AxisKinematics lon_start{initial.s, initial.s_dot, initial.s_ddot};
   const AxisKinematics lat_start{initial.d, initial.d_dot, initial.d_ddot};

@@ -60,6 +60,43 @@ double lateral_half_extent(double length, double width, double rel) {
   return 0.5 * length * std::abs(std::sin(rel)) + 0.5 * width * std::abs(std::cos(rel));
 }
 
+// The lateral motion of an agent moving sideways at `lateral_speed`: it goes on until the next
+// lane centre in its direction of motion (where a lane change ends), for at most
+// params.lateral_prediction_time. Cut-ins and merges are the traffic a constant-d prediction
+// sees only once they overlap the ego's lane (docs/pipeline.md, "Agents moving sideways").
+void predict_lateral_motion(double lateral_speed, const std::array<LaneBand, 3>& lanes,
+                            const PlannerParams& params, FrenetAgent& f) {
+  if (!(params.lateral_prediction_time > 0.0) || !std::isfinite(lateral_speed) ||
+      std::abs(lateral_speed) < params.lateral_prediction_min_speed || lateral_speed == 0.0) {
+    return;
+  }
+  double duration = params.lateral_prediction_time;
+  for (const LaneBand& band : lanes) {
+    if (!band.exists) continue;
+    const double ahead = (band.centre - f.d) / lateral_speed;  // > 0: in the direction of motion
+    if (ahead > 0.0) duration = std::min(duration, ahead);
+  }
+  f.d_speed = lateral_speed;
+  f.lateral_time = duration;
+}
+
+// First time in [0, f.lateral_time] at which the footprint [d_at(t) - half, d_at(t) + half]
+// overlaps `band` by more than `overlap_min`, or -1 when it does not within the motion. The
+// overlap exceeds overlap_min exactly for centres in (lo + overlap_min - half,
+// hi - overlap_min + half) when the band and the footprint are both wider than overlap_min.
+double lane_entry_time(const FrenetAgent& f, double half, const Interval& band, double overlap_min) {
+  if (!(2.0 * half > overlap_min) || !(band.hi - band.lo > overlap_min)) return -1.0;
+  const double lo = band.lo + overlap_min - half;
+  const double hi = band.hi - overlap_min + half;
+  const double edge = f.d_speed > 0.0 ? lo : hi;
+  const double t = (edge - f.d) / f.d_speed;
+  if (!(t >= 0.0) || t > f.lateral_time) return -1.0;
+  // Strictly inside from just after the edge; the end of the motion must pass it.
+  const double end = f.d_at(f.lateral_time);
+  if (f.d_speed > 0.0 ? !(end > lo) : !(end < hi)) return -1.0;
+  return t;
+}
+
 }  // namespace
 
 SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) {
@@ -236,12 +273,20 @@ SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) 
     f.length = a.length;
     f.width = a.width;
     const double half = lateral_half_extent(a.length, a.width, rel);
+    predict_lateral_motion(a.speed * std::sin(rel), scene.lanes, params, f);
     const Interval extent{f.d - half, f.d + half};
     for (int t = 0; t < 3; ++t) {
       const LaneBand& band = scene.lanes[t];
       if (!band.exists) continue;
       f.in_lane[t] = (a.lane >= 0 && a.lane == band.lane_index) ||
                      extent.overlap(band.d) > params.lane_overlap_min;
+      if (!f.in_lane[t] && f.d_speed != 0.0) {
+        const double entry = lane_entry_time(f, half, band.d, params.lane_overlap_min);
+        if (entry >= 0.0) {
+          f.in_lane[t] = true;
+          f.lane_from[t] = entry;
+        }
+      }
     }
     scene.agents.push_back(f);
   }

@@ -54,7 +54,10 @@ void agents_near(const Trajectory& trajectory, const Scene& scene, double end, s
     const double r = ego_radius + 0.5 * std::hypot(o.length, o.width);
     const Interval swept{std::min(o.s, o.s_at(end)) - r, std::max(o.s, o.s_at(end)) + r};
     if (swept.intersect(ego_s).empty()) continue;
-    if (Interval{o.d - r, o.d + r}.intersect(ego_d).empty()) continue;
+    const double d_end = o.d_at(end);
+    if (Interval{std::min(o.d, d_end) - r, std::max(o.d, d_end) + r}.intersect(ego_d).empty()) {
+      continue;
+    }
     near.push_back(static_cast<int>(a));
   }
 }
@@ -79,7 +82,7 @@ double first_collision_time(const Trajectory& trajectory, const Scene& scene, do
     const OrientedBox ego{f.s, f.d, heading, scene.ego_length, scene.ego_width};
     for (int a : near) {
       const FrenetAgent& o = scene.agents[a];
-      const OrientedBox box{o.s_at(t), o.d, 0.0, o.length, o.width};
+      const OrientedBox box{o.s_at(t), o.d_at(t), 0.0, o.length, o.width};
       if (overlaps(ego, box)) {
         if (agent != nullptr) *agent = a;
         return t;
@@ -229,8 +232,9 @@ double first_collision_time_fast(const Trajectory& trajectory, const Scene& scen
     for (int a : near) {
       const FrenetAgent& o = scene.agents[a];
       const double cs = o.s_at(t);
+      const double cd = o.d_at(t);
       const double reach = ego_radius + 0.5 * std::hypot(o.length, o.width) + kCircleMargin;
-      if (std::abs(cs - fs) > reach || std::abs(o.d - fd) > reach) continue;
+      if (std::abs(cs - fs) > reach || std::abs(cd - fd) > reach) continue;
       if (!have_box) {
         const double s_dot = ws.s.evaluate(t, 1);
         const double d_dot = ws.d.evaluate(t, 1);
@@ -239,7 +243,7 @@ double first_collision_time_fast(const Trajectory& trajectory, const Scene& scen
         ego = OrientedBox{fs, fd, heading, scene.ego_length, scene.ego_width};
         have_box = true;
       }
-      const OrientedBox box{cs, o.d, 0.0, o.length, o.width};
+      const OrientedBox box{cs, cd, 0.0, o.length, o.width};
       if (overlaps(ego, box)) {
         if (agent != nullptr) *agent = a;
         return t;

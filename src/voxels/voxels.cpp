@@ -127,8 +127,11 @@ VoxelSet generate_voxels(const Scene& scene, const std::vector<double>& knots,
         // In the ego lane the agents behind the ego centre follow the ego; they are theirs to
         // avoid (method-notes 2), and keeping them would block the root voxel.
         if (tag == LaneTag::kCurrent && agent.s < scene.ego.s) continue;
-        occupancies.push_back(agent_occupancy(agent, static_cast<int>(a), layer.lt, layer.ut,
-                                              scene.ego_length, params.safety_buffer));
+        // An agent moving into the lane occupies it from its predicted entry on.
+        const double from = agent.lane_from[static_cast<std::size_t>(t)];
+        if (!(layer.ut > from)) continue;
+        occupancies.push_back(agent_occupancy(agent, static_cast<int>(a), std::max(layer.lt, from),
+                                              layer.ut, scene.ego_length, params.safety_buffer));
       }
       const Interval d_bounds =
           tag == LaneTag::kCurrent

@@ -219,15 +219,35 @@ void expect_continuous_within_limits(const Trajectory& traj, const PlannerParams
     }
   }
   for (const TrajectoryPoint& p : traj.sample(0.01)) {
-    EXPECT_LE(std::abs(p.s_ddot), params.a_s_max + 1e-9) << p.t;
+    EXPECT_LE(std::abs(p.s_ddot), params.emergency_decel + 1e-9) << p.t;
     EXPECT_LE(std::abs(p.d_ddot), params.a_d_max + 1e-9) << p.t;
-    EXPECT_LE(std::abs(p.s_jerk), params.j_s_max + 1e-6) << p.t;
+    EXPECT_LE(std::abs(p.s_jerk), params.emergency_jerk + 1e-6) << p.t;
     EXPECT_LE(std::abs(p.d_jerk), params.j_d_max + 1e-6) << p.t;
   }
 }
 
+TEST(EmergencyTrajectory, DefaultStopBrakesAtTheEmergencyDeceleration) {
+  // 15 m/s at 6 m/s^2 with 10 m/s^3 ramps: 0.6 s ramp (-1.8 m/s), 1.9 s at -6 (-11.4 m/s),
+  // 0.6 s ramp (-1.8 m/s): at rest after 3.1 s.
+  const PlannerParams params;
+  ASSERT_EQ(params.emergency_decel, 6.0);
+  ASSERT_EQ(params.emergency_jerk, 10.0);
+  FrenetState initial;
+  initial.s_dot = 15.0;
+  const Trajectory traj = emergency_trajectory(initial, straight_line(), 1.0, params);
+  ASSERT_FALSE(traj.empty());
+  EXPECT_NEAR(traj.duration(), 3.1, 1e-12);
+  // Distance: ramp 15 * 0.6 - 10 * 0.6^3 / 6 = 8.64; plateau 13.2 * 1.9 - 3 * 1.9^2 = 14.25;
+  // last ramp from 1.8 m/s: 1.8 * 0.6 - 6 * 0.6^2 / 2 + 10 * 0.6^3 / 6 = 0.36.
+  EXPECT_NEAR(traj.frenet_at(3.1).s, 8.64 + 14.25 + 0.36, 1e-9);
+  EXPECT_NEAR(traj.frenet_at(1.0).s_ddot, -6.0, 1e-9);
+  expect_continuous_within_limits(traj, params);
+}
+
 TEST(EmergencyTrajectory, BrakesInLaneToStandstillExactly) {
-  PlannerParams params;
+  PlannerParams params;  // the emergency stop within the planning limits: hand values below
+  params.emergency_decel = params.a_s_max;
+  params.emergency_jerk = params.j_s_max;
   FrenetState initial;
   initial.s = 5.0;
   initial.s_dot = 15.0;
@@ -277,7 +297,8 @@ TEST(EmergencyTrajectory, StaysStillAfterRestUntilHorizon) {
   initial.d_dot = -0.4;
   initial.d_ddot = 0.3;
   const Trajectory traj = emergency_trajectory(initial, straight_line(), 10.0, params);
-  const double stop_s = stop_profile(3.0, -0.5, params.a_s_max, params.j_s_max).stop_time();
+  const double stop_s =
+      stop_profile(3.0, -0.5, params.emergency_decel, params.emergency_jerk).stop_time();
   const double stop_d = stop_profile(-0.4, 0.3, params.a_d_max, params.j_d_max).stop_time();
   ASSERT_LT(std::max(stop_s, stop_d), 10.0);
   EXPECT_NEAR(traj.duration(), 10.0, 1e-12);
@@ -325,9 +346,10 @@ TEST(EmergencyTrajectory, RandomStatesAreContinuousAndEndAtRest) {
     EXPECT_GE(traj.duration(), 5.0);
     // Acceleration limits after the recovery envelope; jerk limits everywhere.
     for (const TrajectoryPoint& p : traj.sample(0.02)) {
-      EXPECT_LE(std::abs(p.s_ddot),
-                std::max(params.a_s_max, std::abs(initial.s_ddot) - params.j_s_max * p.t) + 1e-9);
-      EXPECT_LE(std::abs(p.s_jerk), params.j_s_max + 1e-6);
+      EXPECT_LE(std::abs(p.s_ddot), std::max(params.emergency_decel,
+                                             std::abs(initial.s_ddot) - params.emergency_jerk * p.t) +
+                                        1e-9);
+      EXPECT_LE(std::abs(p.s_jerk), params.emergency_jerk + 1e-6);
       EXPECT_LE(std::abs(p.d_jerk), params.j_d_max + 1e-6);
     }
     const std::vector<double>& knots = traj.s().knots();

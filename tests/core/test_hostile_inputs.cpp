@@ -509,6 +509,8 @@ const NumberField kNumberFields[] = {
     {"v_d_max", &PlannerParams::v_d_max, true},
     {"a_d_max", &PlannerParams::a_d_max, true},
     {"j_d_max", &PlannerParams::j_d_max, true},
+    {"emergency_decel", &PlannerParams::emergency_decel, true},
+    {"emergency_jerk", &PlannerParams::emergency_jerk, true},
     {"curvature_max", &PlannerParams::curvature_max, true},
     {"curvature_check_min_speed", &PlannerParams::curvature_check_min_speed, false},
     {"response_time", &PlannerParams::response_time, false},
@@ -531,6 +533,8 @@ const NumberField kNumberFields[] = {
     {"front_overhang", &PlannerParams::front_overhang, false},
     {"rear_overhang", &PlannerParams::rear_overhang, false},
     {"lane_overlap_min", &PlannerParams::lane_overlap_min, false},
+    {"lateral_prediction_time", &PlannerParams::lateral_prediction_time, false},
+    {"lateral_prediction_min_speed", &PlannerParams::lateral_prediction_min_speed, false},
     {"verification_tolerance", &PlannerParams::verification_tolerance, true},
     {"verification_dt", &PlannerParams::verification_dt, true},
 };
