@@ -271,8 +271,8 @@ struct RunOutput {
 };
 
 /// One run with the given controller. When `episode` is set, the episode log is written to it
-/// as JSON lines (a header, then per step every vehicle's pose, per cycle the trajectory,
-/// corridor, the chosen sequence's voxels, every candidate, the scene's agents and every voxel
+/// as JSON lines (a header, then per step every vehicle's pose, per cycle the trajectory with
+/// its exact derivatives, the corridor, the chosen sequence's voxels, every candidate, the scene's agents and every voxel
 /// (config.log_all_voxels); no timings, so a seeded run writes the same bytes every time).
 /// `progress` (if set) is incremented once per simulated step.
 /// @throws std::invalid_argument for an unknown method or invalid scenario.

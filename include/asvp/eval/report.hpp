@@ -15,8 +15,8 @@
 ///    the chosen voxel sequence and its revised corridor, every candidate, the planner's agents
 ///    and every voxel (unless written with --log-voxels chosen). Planning times come from the
 ///    cycle CSV next to it (cycles_seed<N>.csv) when present. What the log lacks is
-///    reconstructed and marked as such (trajectory derivatives by finite differences; agents
-///    from the poses in logs without them) or left out with a note (all voxels, candidates),
+///    reconstructed and marked as such (trajectory derivatives by finite differences, agents
+///    from the poses, in logs without them) or left out with a note (all voxels, candidates),
 ///    see Episode::notes;
 ///  - `asvp plan --json` result (one cycle): all voxels, every candidate, exact derivatives;
 ///    the "replay" is the constant-speed prediction along the plan;
