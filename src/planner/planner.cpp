@@ -1,7 +1,9 @@
 #include "asvp/planner.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -99,16 +101,60 @@ double lane_entry_time(const FrenetAgent& f, double half, const Interval& band, 
 
 }  // namespace
 
-SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) {
-  SceneBuild out;
+namespace detail {
+
+// What build_scene() builds that does not change from cycle to cycle, kept by the planner.
+// A reference line is a pure function of its centre polyline, so the line built for a polyline
+// equal bit for bit to this cycle's is the same line: it is reused (shared with the
+// trajectories that already hold it; lines are immutable).
+struct SceneCache {
+  struct Line {
+    std::vector<Vec2> centre;
+    std::shared_ptr<const ReferenceLine> line;
+  };
+  std::vector<Line> lines;  // by lane index
+  std::vector<std::pair<int, std::size_t>> by_id;
+  std::vector<char> repeats;
+
+  const std::shared_ptr<const ReferenceLine>& line(const Lane& lane, std::size_t index) {
+    if (lines.size() <= index) lines.resize(index + 1);
+    Line& entry = lines[index];
+    const bool same = entry.line && entry.centre.size() == lane.centre.size() &&
+                      (lane.centre.empty() ||
+                       std::memcmp(entry.centre.data(), lane.centre.data(),
+                                   sizeof(Vec2) * lane.centre.size()) == 0);
+    if (!same) {
+      entry.line = std::make_shared<const ReferenceLine>(lane.centre);
+      entry.centre = lane.centre;
+    }
+    return entry.line;
+  }
+};
+
+namespace {
+
+// build_scene() into `out` and `scene` (every field overwritten; storage reused).
+void build_scene_into(const PlanningInput& input, const PlannerParams& params, SceneBuild& out,
+                      Scene& scene, SceneCache& cache) {
+  out.status = Status::kSuccess;
+  out.message.clear();
+  out.reference.reset();
+  out.ego_lane = -1;
+  out.ego_valid = false;
+  {
+    std::vector<FrenetAgent> agents = std::move(scene.agents);
+    agents.clear();
+    scene = Scene{};
+    scene.agents = std::move(agents);
+  }
   auto fail = [&out](Status status, std::string message) {
     out.status = status;
     out.message = std::move(message);
-    return out;
   };
   if (auto road_error = input.road.validate()) return fail(Status::kInvalidRoad, *road_error);
   const auto& lanes = input.road.lanes;
   const int lane_count = static_cast<int>(lanes.size());
+  if (cache.lines.size() < lanes.size()) cache.lines.resize(lanes.size());
   const EgoState& ego = input.ego;
 
   // --- the ego lane and the ego's Frenet state
@@ -156,7 +202,7 @@ SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) 
     if (ego_lane < 0) {
       double best = std::numeric_limits<double>::infinity();
       for (int i = 0; i < lane_count; ++i) {
-        const auto p = ReferenceLine(lanes[i].centre).project({c.x, c.y});
+        const auto p = cache.line(lanes[i], static_cast<std::size_t>(i))->project({c.x, c.y});
         if (p && std::abs(p->d) < best) {
           best = std::abs(p->d);
           ego_lane = i;
@@ -165,7 +211,8 @@ SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) 
     }
   }
   out.ego_lane = ego_lane;
-  auto reference = std::make_shared<const ReferenceLine>(lanes[ego_lane].centre);
+  const std::shared_ptr<const ReferenceLine> reference =
+      cache.line(lanes[ego_lane], static_cast<std::size_t>(ego_lane));
   out.reference = reference;
   if (!ego.frenet) {
     const auto f = reference->to_frenet(ego.cartesian);
@@ -184,7 +231,6 @@ SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) 
   }
   out.ego_valid = true;
 
-  Scene& scene = out.scene;
   scene.ego = ego_frenet;
   scene.ego_length = params.ego_length;
   scene.ego_width = params.ego_width;
@@ -202,7 +248,7 @@ SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) 
   for (LaneTag tag : {LaneTag::kLeft, LaneTag::kRight}) {
     const int neighbour = tag == LaneTag::kLeft ? lanes[ego_lane].left : lanes[ego_lane].right;
     if (neighbour < 0) continue;
-    const ReferenceLine line(lanes[neighbour].centre);
+    const ReferenceLine& line = *cache.line(lanes[neighbour], static_cast<std::size_t>(neighbour));
     const auto p = line.project({ego_pose.x, ego_pose.y});
     if (!p) continue;
     LaneBand& band = scene.lanes[static_cast<int>(tag)];
@@ -216,11 +262,12 @@ SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) 
   // --- agents
   // Whether an earlier agent has the same id, for every agent (one sort instead of a set
   // node per agent); the checks below still run in input order.
-  std::vector<std::pair<int, std::size_t>> by_id;
-  by_id.reserve(input.agents.size());
+  std::vector<std::pair<int, std::size_t>>& by_id = cache.by_id;
+  by_id.clear();
   for (std::size_t i = 0; i < input.agents.size(); ++i) by_id.emplace_back(input.agents[i].id, i);
   std::sort(by_id.begin(), by_id.end());
-  std::vector<char> repeats(input.agents.size(), 0);
+  std::vector<char>& repeats = cache.repeats;
+  repeats.assign(input.agents.size(), 0);
   for (std::size_t k = 1; k < by_id.size(); ++k) {
     if (by_id[k].first == by_id[k - 1].first) repeats[by_id[k].second] = 1;
   }
@@ -296,6 +343,15 @@ SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) 
                                                  ": no such lane (road has " +
                                                  std::to_string(lane_count) + ")");
   }
+}
+
+}  // namespace
+}  // namespace detail
+
+SceneBuild build_scene(const PlanningInput& input, const PlannerParams& params) {
+  SceneBuild out;
+  detail::SceneCache cache;
+  detail::build_scene_into(input, params, out, out.scene, cache);
   return out;
 }
 
@@ -314,7 +370,8 @@ struct CandidateWorkspace {
   detail::AxisQpBuilder qp;              // the axis QPs (constant matrices kept)
   detail::VerificationWorkspace verification;
   std::vector<double> s_points, d_points;
-  QpSolution xs, xd;                     // solutions (storage of x reused by solve_into)
+  // Solutions by segment count (solve_into reuses the storage of x when its size matches).
+  std::vector<QpSolution> xs, xd;
 };
 
 }  // namespace
@@ -324,6 +381,8 @@ struct Planner::Workspace {
   std::vector<double> knots;
   std::optional<ParamError> param_error;
   CandidateWorkspace candidate;
+  SceneBuild built;           // build_scene_into()'s status and reference (scene: the result's)
+  detail::SceneCache scene_cache;
 };
 
 Planner::Planner(PlannerParams params) : params_(std::move(params)), workspace_(new Workspace) {
@@ -401,8 +460,12 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
     cand.tail_removals = full_len - len;
 
     const auto t_solve = Clock::now();
-    QpSolution& xs = ws.xs;
-    QpSolution& xd = ws.xd;
+    if (ws.xs.size() <= static_cast<std::size_t>(len)) {
+      ws.xs.resize(static_cast<std::size_t>(len) + 1);
+      ws.xd.resize(static_cast<std::size_t>(len) + 1);
+    }
+    QpSolution& xs = ws.xs[static_cast<std::size_t>(len)];
+    QpSolution& xd = ws.xd[static_cast<std::size_t>(len)];
     (void)solver.solve_into(qs, xs);
     ++cand.qps_solved;
     if (xs.status == QpStatus::kSolved) {
@@ -412,9 +475,9 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
     timing.qp_solve_us += micros_since(t_solve);
     if (xs.status != QpStatus::kSolved || xd.status != QpStatus::kSolved) {
       cand.failure = CandidateFailure::kQpFailed;
-      cand.reason = xs.status != QpStatus::kSolved
-                        ? std::string("s QP ") + to_string(xs.status)
-                        : std::string("d QP ") + to_string(xd.status);
+      // Into the kept string (no temporary).
+      cand.reason.assign(xs.status != QpStatus::kSolved ? "s QP " : "d QP ");
+      cand.reason.append(to_string(xs.status != QpStatus::kSolved ? xs.status : xd.status));
     } else {
       const auto t_verify = Clock::now();
       ws.s_points.resize(static_cast<std::size_t>(xs.x.size()));
@@ -452,14 +515,71 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
 }  // namespace
 
 PlanResult Planner::plan(const PlanningInput& input) {
-  const auto t_start = Clock::now();
   PlanResult result;
-  for (int b = 0; b < 3; ++b) result.candidates[b].behavior = static_cast<Behavior>(b);
+  plan(input, result);
+  return result;
+}
+
+namespace {
+
+// A candidate with nothing planned yet (its storage kept: sequence, corridor and trajectory are
+// overwritten or emptied by the candidate loop).
+void reset_candidate(Candidate& cand, Behavior behavior) {
+  cand.behavior = behavior;
+  cand.failure = CandidateFailure::kNotAttempted;
+  cand.reason.clear();
+  cand.layers_used = 0;
+  cand.tail_removals = 0;
+  cand.qps_solved = 0;
+  cand.sequence_cost = 0.0;
+  cand.selection_cost = 0.0;
+  cand.qp_objective = 0.0;
+}
+
+// The parts of a result the candidate loop did not produce, as plan() into a fresh result
+// leaves them (used where a cycle ends early).
+void clear_planning_output(PlanResult& result) {
+  for (int b = 0; b < 3; ++b) {
+    Candidate& cand = result.candidates[b];
+    reset_candidate(cand, static_cast<Behavior>(b));
+    cand.sequence.reset();
+    cand.corridor = Corridor{};
+    cand.trajectory = Trajectory();
+  }
+  result.voxels = VoxelSet{};
+  result.graph = VoxelGraph{};
+  result.qps_solved = 0;
+}
+
+void append_int(std::string& out, int value) {
+  char buffer[16];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
+  out.append(buffer, end);
+}
+
+}  // namespace
+
+void Planner::plan(const PlanningInput& input, PlanResult& out) {
+  const auto t_start = Clock::now();
+  PlanResult& result = out;
+  // Every field is overwritten below; the heavy ones (trajectories, sequences, corridors,
+  // scene) by assignments that reuse their storage.
+  result.status = Status::kInternalError;
+  result.message.clear();
+  result.fallback = false;
+  result.behavior = Behavior::kKeep;
+  result.target_lane = -1;
+  result.timing = StageTimings{};
+  result.qps_solved = 0;
+  for (int b = 0; b < 3; ++b) reset_candidate(result.candidates[b], static_cast<Behavior>(b));
   if (workspace_->param_error) {
+    clear_planning_output(result);
+    result.scene = Scene{};
+    result.trajectory = Trajectory();
     result.status = Status::kInvalidParams;
     result.message = workspace_->param_error->message;
     result.timing.total_us = micros_since(t_start);
-    return result;
+    return;
   }
   const PlannerParams& params = params_;
   std::shared_ptr<const ReferenceLine> reference;
@@ -467,6 +587,7 @@ PlanResult Planner::plan(const PlanningInput& input) {
   auto emergency = [&](Status status, std::string message) {
     result.status = status;
     result.message = std::move(message);
+    result.trajectory = Trajectory();
     if (reference) {
       result.trajectory =
           emergency_trajectory(result.scene.ego, reference, workspace_->knots.back(), params);
@@ -476,9 +597,13 @@ PlanResult Planner::plan(const PlanningInput& input) {
     }
   };
   // Even the emergency trajectory may fail on memory exhaustion: nothing escapes plan().
-  auto emergency_after_exception = [&](std::string message) {
+  // After an exception the candidates, voxels and graph are left empty (what was computed
+  // before it may be incomplete).
+  auto emergency_after_exception = [&](const char* what) {  // nullptr: not a std::exception
     try {
-      emergency(Status::kInternalError, std::move(message));
+      clear_planning_output(result);
+      emergency(Status::kInternalError, what != nullptr ? std::string("exception: ") + what
+                                                        : std::string("unknown exception"));
     } catch (...) {
       result.status = Status::kInternalError;
       result.trajectory = Trajectory();
@@ -487,22 +612,24 @@ PlanResult Planner::plan(const PlanningInput& input) {
   };
   try {
     auto t = Clock::now();
-    SceneBuild built = build_scene(input, params);
+    SceneBuild& built = workspace_->built;
+    detail::build_scene_into(input, params, built, result.scene, workspace_->scene_cache);
     result.timing.input_us = micros_since(t);
-    result.scene = std::move(built.scene);
     if (built.ego_valid) {
       reference = built.reference;
       ego_lane = built.ego_lane;
     }
     if (built.status != Status::kSuccess) {
+      clear_planning_output(result);
       if (built.ego_valid) {
         emergency(built.status, built.message);
       } else {
+        result.trajectory = Trajectory();
         result.status = built.status;
         result.message = built.message;
       }
       result.timing.total_us = micros_since(t_start);
-      return result;
+      return;
     }
     const Scene& scene = result.scene;
 
@@ -519,15 +646,18 @@ PlanResult Planner::plan(const PlanningInput& input) {
     for (int b = 0; b < 3; ++b) {
       Candidate& cand = result.candidates[b];
       const LaneTag lane = target_lane(cand.behavior);
-      if (!scene.lanes[static_cast<int>(lane)].exists) {
-        cand.failure = CandidateFailure::kNoLane;
-        cand.reason = std::string("no ") + (lane == LaneTag::kLeft ? "left" : "right") + " lane";
-        continue;
-      }
-      if (!sequences[b]) {
-        cand.failure = CandidateFailure::kNoSequence;
-        cand.reason = result.graph.root < 0 ? "no layer-0 voxel contains the ego"
-                                            : "no voxel sequence ends in the lane";
+      if (!scene.lanes[static_cast<int>(lane)].exists || !sequences[b]) {
+        if (!scene.lanes[static_cast<int>(lane)].exists) {
+          cand.failure = CandidateFailure::kNoLane;
+          cand.reason.assign(lane == LaneTag::kLeft ? "no left lane" : "no right lane");
+        } else {
+          cand.failure = CandidateFailure::kNoSequence;
+          cand.reason.assign(result.graph.root < 0 ? "no layer-0 voxel contains the ego"
+                                                   : "no voxel sequence ends in the lane");
+        }
+        cand.sequence.reset();
+        cand.corridor = Corridor{};
+        cand.trajectory = Trajectory();
         continue;
       }
       any_sequence = true;
@@ -537,6 +667,8 @@ PlanResult Planner::plan(const PlanningInput& input) {
         cand.selection_cost = cand.sequence_cost +
                               params.missing_layer_cost * (full_layers - cand.layers_used) +
                               (cand.behavior == Behavior::kKeep ? 0.0 : params.lane_change_penalty);
+      } else {
+        cand.trajectory = Trajectory();
       }
       result.qps_solved += cand.qps_solved;
     }
@@ -568,19 +700,22 @@ PlanResult Planner::plan(const PlanningInput& input) {
       Candidate& cand = result.candidates[chosen];
       result.status = Status::kSuccess;
       result.behavior = cand.behavior;
-      result.trajectory = cand.trajectory;
+      result.trajectory = cand.trajectory;  // copy into the kept storage
       result.target_lane = scene.lanes[static_cast<int>(target_lane(cand.behavior))].lane_index;
-      result.message = std::string(to_string(cand.behavior)) + " with " +
-                       std::to_string(cand.layers_used) + " of " + std::to_string(full_layers) +
-                       " layers";
+      // "<behaviour> with <n> of <m> layers", into the kept string.
+      result.message.assign(to_string(cand.behavior));
+      result.message.append(" with ");
+      append_int(result.message, cand.layers_used);
+      result.message.append(" of ");
+      append_int(result.message, full_layers);
+      result.message.append(" layers");
     }
   } catch (const std::exception& e) {
-    emergency_after_exception(std::string("exception: ") + e.what());
+    emergency_after_exception(e.what());
   } catch (...) {
-    emergency_after_exception("unknown exception");
+    emergency_after_exception(nullptr);
   }
   result.timing.total_us = micros_since(t_start);
-  return result;
 }
 
 }  // namespace asvp

@@ -588,10 +588,39 @@ void ActiveSetSolver::drop_active(Index k) {
   q_ = q - 1;
 }
 
+void ActiveSetSolver::swap_workspaces(Structure::Workspaces& w) {
+  j_.swap(w.j);
+  r_.swap(w.r);
+  z_.swap(w.z);
+  work_.swap(w.work);
+  d_.swap(w.d);
+  step_r_.swap(w.step_r);
+  u_.swap(w.u);
+  x_.swap(w.x);
+  con_rhs_.swap(w.con_rhs);
+  con_norm1_.swap(w.con_norm1);
+  con_inv_norm2_.swap(w.con_inv_norm2);
+  row_ax_.swap(w.row_ax);
+  hx_.swap(w.hx);
+}
+
 QpStatus ActiveSetSolver::run(const QpProblem& p, Structure* known, QpSolution& out) {
   const Index n = p.variables();
   n_ = n;
   out.iterations = 0;
+  // A known structure brings its own workspaces (already of its sizes: Eigen reallocates on
+  // every change of size, and the planner alternates QPs of different sizes); they go back to
+  // it on every return. The values in them are all overwritten before they are read.
+  struct SwapBack {
+    ActiveSetSolver* solver;
+    Structure::Workspaces* w;
+    ~SwapBack() {
+      if (w != nullptr) solver->swap_workspaces(*w);
+    }
+  } swap_back{this, known != nullptr ? &known->workspaces : nullptr};
+  if (known != nullptr) {
+    swap_workspaces(known->workspaces);
+  }
   z_.resize(n);
   work_.resize(n);
 

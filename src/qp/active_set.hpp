@@ -97,7 +97,15 @@ private:
     Eigen::MatrixXd j_eq, r_eq;
     std::vector<Eigen::Index> col_lo_eq, col_hi_eq, active_eq;
     Eigen::Index q_eq = 0;
+    /// The solver's workspaces while this structure is solved (swapped in and out, see
+    /// Workspaces): sized for it once, so repeated solves of mixed sizes do not reallocate.
+    struct Workspaces {
+      Eigen::MatrixXd j, r;
+      Eigen::VectorXd z, work, d, step_r, u, x, con_rhs, con_norm1, con_inv_norm2, row_ax, hx;
+    } workspaces;
   };
+  /// Swaps the solver's Eigen workspaces with `w` (pointer swaps, no allocation).
+  void swap_workspaces(Structure::Workspaces& w);
 
   /// The solve of a valid problem; `known` = its cached structure or nullptr.
   QpStatus run(const QpProblem& problem, Structure* known, QpSolution& out);
@@ -176,7 +184,7 @@ private:
   Eigen::VectorXd step_r_; ///< dual step direction R^{-1} d1 (inequality part)
   Eigen::VectorXd u_;  ///< multipliers of the active constraints, by position
   Eigen::VectorXd work_;
-  Eigen::VectorXd ax_eq_, ax_in_, hx_;  ///< products for max_violation() and the objective
+  Eigen::VectorXd hx_;  ///< H x for the objective
   std::vector<Eigen::Index> active_;   ///< constraint id by position
   std::vector<unsigned char> in_state_; ///< kInactive / kActive / kIgnored per inequality
   Eigen::Index n_ = 0;

@@ -4,12 +4,4 @@
 add_executable(asvp_alloc_tests test_allocation.cpp)
 target_link_libraries(asvp_alloc_tests PRIVATE asvp::asvp GTest::gtest GTest::gtest_main asvp_warnings)
 target_include_directories(asvp_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/core ${PROJECT_SOURCE_DIR}/src)
-# The warm fast stages allocate nothing (passes: default run). The whole steady-state cycle
-# still allocates (~190 per cycle, docs/performance.md "Allocations"): its check stays with the
-# suites being finished until the planner reuses its result storage.
-if(ASVP_BUILD_WIP_TESTS)
-  gtest_discover_tests(asvp_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-else()
-  gtest_discover_tests(asvp_alloc_tests TEST_FILTER "Allocation.FastStages*"
-    DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-endif()
+gtest_discover_tests(asvp_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -5,11 +5,10 @@
 //  - the planner's fast stages (axis QP builder, axis limits, the active-set solve into a kept
 //    QpSolution, curve cache, verification) do not allocate once their workspaces have grown
 //    (strict: zero);
-//  - a whole planning cycle in steady state (second pass over a corpus) allocates no more than
-//    what it must hand out (the PlanResult it returns by value: scene, voxels, graph,
-//    candidates, trajectories) plus a bounded rest; the test prints the counts. What remains to
-//    reach zero lies in that interface and in workspaces resized between QPs of different
-//    lengths (see docs/performance.md, "Allocations").
+//  - a whole planning cycle into a kept PlanResult in steady state (second pass over a corpus)
+//    allocates only inside the stages that return by value, for its attempts' trajectories and
+//    in the solver's first solves of new structures;
+//    the test prints the counts (docs/performance.md, "Allocations").
 
 #include <gtest/gtest.h>
 
@@ -170,55 +169,57 @@ TEST(Allocation, FastStagesDoNotAllocateOnceWarm) {
   EXPECT_GT(checked, 40);
 }
 
-TEST(Allocation, SteadyStateCycleAllocatesOnlyItsResultAndTheSolverInterface) {
+// A whole cycle into a kept PlanResult (Planner::plan(input, out)), second pass over the
+// corpus. What it may still allocate: inside the stages that return their results by value
+// (generate_voxels, build_voxel_graph, search_sequences, build_corridor -- counted here by
+// calling them on the same scene), the four vectors of each attempt's trajectory (two knot
+// vectors and two control-point vectors: PiecewiseBezier takes them by value), the solver's
+// first solves of a structure it does not keep, and the messages of failed attempts.
+// Everything else (scene, reference lines, result, strings of the success path, solver and
+// verification workspaces) reuses its storage.
+TEST(Allocation, SteadyStateCycleAllocatesOnlyInTheStagesThatReturnByValue) {
   const PlannerParams params;
   Planner planner(params);
   const auto inputs = corpus();
-  for (const PlanningInput& in : inputs) (void)planner.plan(in);  // warm-up pass
+  PlanResult out;
+  for (const PlanningInput& in : inputs) planner.plan(in, out);  // warm-up pass
 
-  long in_plan = 0, in_results = 0, in_solver = 0, qps = 0;
-  auto solver = make_qp_solver(params.qp_backend);
+  long in_plan = 0, in_stages = 0, qps = 0, successes = 0;
+  const std::vector<double> knots = params.effective_knots();
   for (const PlanningInput& in : inputs) {
-    PlanResult r;
     {
       Count count;
-      r = planner.plan(in);
+      planner.plan(in, out);
       in_plan += count.value();
     }
-    {
-      // What holding a copy of this result costs: the allocations plan() cannot avoid while it
-      // returns a PlanResult by value.
-      Count count;
-      const PlanResult copy = r;
-      in_results += count.value();
+    qps += out.qps_solved;
+    successes += out.ok() ? 1 : 0;
+    const SceneBuild built = build_scene(in, params);
+    ASSERT_EQ(built.status, Status::kSuccess);
+    Count count;
+    const VoxelSet voxels = generate_voxels(built.scene, knots, params);
+    const VoxelGraph graph = build_voxel_graph(voxels, built.scene, params);
+    const auto sequences = search_sequences(voxels, graph);
+    for (int b = 0; b < 3; ++b) {
+      if (sequences[b] && built.scene.lanes[static_cast<int>(target_lane(static_cast<Behavior>(b)))].exists) {
+        (void)build_corridor(voxels, *sequences[b], built.scene, params);
+      }
     }
-    // What the solver interface costs per solve (a solved QpSolution carries a VectorXd), on
-    // the chosen behaviour's QPs, times the solves of the cycle.
-    const Candidate* cand = r.ok() ? &r.candidates[static_cast<int>(r.behavior)] : nullptr;
-    if (cand != nullptr && r.qps_solved > 0) {
-      const auto knots = corridor_knots(cand->corridor);
-      const auto d_limits = axis_limits(Axis::kD, knots, r.scene.ego.d_dot, r.scene.ego.d_ddot, params);
-      const QpProblem q = build_axis_qp(Axis::kD, cand->corridor,
-                                        {r.scene.ego.d, r.scene.ego.d_dot, r.scene.ego.d_ddot},
-                                        d_limits, params);
-      QpSolution x;
-      (void)solver->solve_into(q, x);  // grow the solver's workspaces for this size
-      Count count;
-      (void)solver->solve_into(q, x);
-      in_solver += count.value() * r.qps_solved;
-    }
-    qps += r.qps_solved;
+    in_stages += count.value();
   }
   const double cycles = static_cast<double>(inputs.size());
   auto per_cycle = [cycles](long v) { return static_cast<double>(v) / cycles; };
-  std::printf("steady state, per cycle: %.1f allocations in plan(), %.1f to copy its result, "
-              "%.1f in %.1f QP solves (interface), %.1f other\n",
-              per_cycle(in_plan), per_cycle(in_results), per_cycle(in_solver), per_cycle(qps),
-              per_cycle(in_plan - in_results - in_solver));
-  // Everything else: failed candidates' trajectories and reasons, the reference line of the
-  // ego lane and its neighbours (build_scene), strings. Bounded generously so that a new
-  // per-agent or per-sample allocation in the loop shows up.
-  EXPECT_LE(per_cycle(in_plan - in_results - in_solver), 40.0);
+  std::printf("steady state, per cycle: %.1f allocations in plan(input, out), %.1f of them inside "
+              "the stages returning by value, %.1f other; %.1f QP solves\n",
+              per_cycle(in_plan), per_cycle(in_stages), per_cycle(in_plan - in_stages),
+              per_cycle(qps));
+  EXPECT_GT(successes, 60);
+  // The rest (45 per cycle on this corpus, docs/performance.md "Allocations"): the four vectors
+  // of each attempt's trajectory, the solver's first solves of a structure it has not kept
+  // (this corpus of unrelated snapshots has more bound patterns than the solver keeps), the
+  // messages of failed attempts. Bounded so that a new per-agent or per-sample allocation in
+  // the loop (10 to 40 agents here) shows up.
+  EXPECT_LE(per_cycle(in_plan - in_stages), 50.0);
 }
 
 }  // namespace

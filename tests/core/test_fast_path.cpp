@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -463,6 +464,118 @@ TEST(FastPath, ScreensFallBackToTheExactChecksAtTheirBoundaries) {
   }
   EXPECT_GT(hits, 20);
   EXPECT_GT(curvature_failures, 5);
+}
+
+// ------------------------------------------------------------------ plan into a kept result
+
+bool same_corridor(const Corridor& a, const Corridor& b) {
+  if (a.behavior != b.behavior || a.switch_layer != b.switch_layer ||
+      a.segments.size() != b.segments.size()) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.segments.size(); ++i) {
+    const CorridorSegment& x = a.segments[i];
+    const CorridorSegment& y = b.segments[i];
+    if (!same_bits(x.lt, y.lt) || !same_bits(x.ut, y.ut) || !same_bits(x.s.lo, y.s.lo) ||
+        !same_bits(x.s.hi, y.s.hi) || !same_bits(x.d.lo, y.d.lo) || !same_bits(x.d.hi, y.d.hi) ||
+        !same_bits(x.alpha_s, y.alpha_s) || !same_bits(x.alpha_d, y.alpha_d) ||
+        !same_bits(x.beta_s, y.beta_s) || !same_bits(x.beta_d, y.beta_d) ||
+        !same_bits(x.hard_front_limit, y.hard_front_limit) || x.lane != y.lane ||
+        x.front_agent != y.front_agent || x.rear_agent != y.rear_agent) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Everything a result holds except the run times.
+void expect_same_result(const PlanResult& a, const PlanResult& b, const std::string& where) {
+  EXPECT_EQ(a.status, b.status) << where;
+  EXPECT_EQ(a.message, b.message) << where;
+  EXPECT_EQ(a.fallback, b.fallback) << where;
+  EXPECT_EQ(a.behavior, b.behavior) << where;
+  EXPECT_EQ(a.target_lane, b.target_lane) << where;
+  EXPECT_EQ(a.qps_solved, b.qps_solved) << where;
+  EXPECT_TRUE(same_trajectory(a.trajectory, b.trajectory)) << where;
+  EXPECT_EQ(a.trajectory.reference() == nullptr, b.trajectory.reference() == nullptr) << where;
+  if (a.trajectory.reference() && b.trajectory.reference()) {
+    EXPECT_EQ(a.trajectory.reference()->points().size(), b.trajectory.reference()->points().size()) << where;
+  }
+  for (int k = 0; k < 3; ++k) {
+    const Candidate& x = a.candidates[k];
+    const Candidate& y = b.candidates[k];
+    const std::string w = where + " candidate " + std::to_string(k);
+    EXPECT_EQ(x.behavior, y.behavior) << w;
+    EXPECT_EQ(x.failure, y.failure) << w;
+    EXPECT_EQ(x.reason, y.reason) << w;
+    ASSERT_EQ(x.sequence.has_value(), y.sequence.has_value()) << w;
+    if (x.sequence) {
+      EXPECT_EQ(x.sequence->voxels, y.sequence->voxels) << w;
+      EXPECT_TRUE(same_bits(x.sequence->cost, y.sequence->cost)) << w;
+    }
+    EXPECT_TRUE(same_corridor(x.corridor, y.corridor)) << w;
+    EXPECT_EQ(x.layers_used, y.layers_used) << w;
+    EXPECT_EQ(x.tail_removals, y.tail_removals) << w;
+    EXPECT_EQ(x.qps_solved, y.qps_solved) << w;
+    EXPECT_TRUE(same_bits(x.sequence_cost, y.sequence_cost)) << w;
+    EXPECT_TRUE(same_bits(x.selection_cost, y.selection_cost)) << w;
+    EXPECT_TRUE(same_bits(x.qp_objective, y.qp_objective)) << w;
+    EXPECT_TRUE(same_trajectory(x.trajectory, y.trajectory)) << w;
+  }
+  EXPECT_TRUE(same_bits(a.scene.ego.s, b.scene.ego.s) && same_bits(a.scene.ego.d, b.scene.ego.d)) << where;
+  ASSERT_EQ(a.scene.agents.size(), b.scene.agents.size()) << where;
+  for (std::size_t i = 0; i < a.scene.agents.size(); ++i) {
+    EXPECT_TRUE(same_bits(a.scene.agents[i].s, b.scene.agents[i].s) &&
+                same_bits(a.scene.agents[i].d, b.scene.agents[i].d) &&
+                a.scene.agents[i].in_lane == b.scene.agents[i].in_lane)
+        << where << " agent " << i;
+  }
+  for (int t = 0; t < 3; ++t) {
+    EXPECT_EQ(a.scene.lanes[t].exists, b.scene.lanes[t].exists) << where;
+    EXPECT_TRUE(same_bits(a.scene.lanes[t].centre, b.scene.lanes[t].centre)) << where;
+  }
+  ASSERT_EQ(a.voxels.layers.size(), b.voxels.layers.size()) << where;
+  for (std::size_t i = 0; i < a.voxels.layers.size(); ++i) {
+    EXPECT_EQ(a.voxels.layers[i].voxels.size(), b.voxels.layers[i].voxels.size()) << where;
+  }
+  EXPECT_EQ(a.graph.root, b.graph.root) << where;
+  EXPECT_EQ(a.graph.parents.size(), b.graph.parents.size()) << where;
+}
+
+// plan(input, out) into one result kept over inputs of every kind (successes, fallbacks and
+// input errors, shuffled so that every kind follows every other) gives what a fresh planner's
+// plan(input) gives: nothing of an earlier cycle shows through.
+TEST(FastPath, PlanIntoAKeptResultEqualsAFreshPlan) {
+  std::vector<PlanningInput> inputs = corpus();
+  inputs.resize(120);
+  // Input errors and an ego without a lane among them.
+  PlanningInput bad_agent = inputs[3];
+  test::add_agent(bad_agent, 7777, 0, 0.0, std::nan(""));
+  PlanningInput bad_road = inputs[4];
+  bad_road.road.lanes.clear();
+  PlanningInput bad_lane = inputs[5];
+  bad_lane.desired_lane = 42;
+  for (int k = 0; k < 5; ++k) {
+    inputs.insert(inputs.begin() + 10 + 23 * k, k % 3 == 0 ? bad_agent : (k % 3 == 1 ? bad_road : bad_lane));
+  }
+  std::mt19937_64 rng(99);
+  std::shuffle(inputs.begin(), inputs.end(), rng);
+  int statuses_seen[3] = {0, 0, 0};
+  for (const auto& [name, params] : variants()) {
+    Planner kept_planner(params);
+    PlanResult kept;
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      kept_planner.plan(inputs[i], kept);
+      Planner fresh_planner(params);
+      const PlanResult fresh = fresh_planner.plan(inputs[i]);
+      expect_same_result(kept, fresh, name + " input " + std::to_string(i));
+      statuses_seen[fresh.ok() ? 0 : (fresh.has_trajectory() ? 1 : 2)] += 1;
+    }
+  }
+  // Successes, emergency trajectories and results without trajectory all occurred.
+  EXPECT_GT(statuses_seen[0], 300);
+  EXPECT_GT(statuses_seen[1], 10);
+  EXPECT_GT(statuses_seen[2], 5);
 }
 
 }  // namespace
