@@ -57,9 +57,10 @@ namespace asvp::bench {
                                                 const std::vector<CorpusItem>& corpus, int passes,
                                                 StageTimings& sum, long& cycles) {
   Digest digest;
+  PlanResult r;  // kept across cycles, as a planning loop would (Planner::plan(input, out))
   for (int p = 0; p < passes; ++p) {
     for (const CorpusItem& item : corpus) {
-      const PlanResult r = planner.plan(item.input);
+      planner.plan(item.input, r);
       if (p == 0) digest_result(digest, r);
       sum.input_us += r.timing.input_us;
       sum.voxels_us += r.timing.voxels_us;

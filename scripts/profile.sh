@@ -3,7 +3,7 @@
 #
 #   scripts/profile.sh [BUILD_DIR] [callgrind|heap|both] [-- asvp_profile_cycle options]
 #
-# BUILD_DIR (default build/h-bench) must have been configured with -DASVP_BUILD_BENCHMARKS=ON;
+# BUILD_DIR (default build/h-perf) must have been configured with -DASVP_BUILD_BENCHMARKS=ON;
 # the script builds asvp_profile_cycle there. Results go to BUILD_DIR/profile/:
 #  - callgrind.out + callgrind.txt: callgrind restricted to asvp::bench::profiled_passes (the
 #    planning passes, not the corpus construction), with the inclusive cost per function. The
@@ -14,7 +14,7 @@
 #    tests/alloc checks that with a counting allocator).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$here/build/h-bench}"
+build="${1:-$here/build/h-perf}"
 mode="${2:-callgrind}"
 shift $(( $# >= 2 ? 2 : $# ))
 if [[ "${1:-}" == "--" ]]; then shift; fi

@@ -101,11 +101,13 @@ SweepPoint sweep_point(Planner& planner, const std::vector<const PlanningInput*>
                        int reps) {
   std::vector<double> wall, cpu;
   double voxels = 0.0;
-  for (const PlanningInput* in : inputs) (void)planner.plan(*in);  // warm-up
+  // One result kept across cycles (Planner::plan(input, out)), as a planning loop would.
+  PlanResult result;
+  for (const PlanningInput* in : inputs) planner.plan(*in, result);  // warm-up
   for (int r = 0; r < reps; ++r) {
     for (const PlanningInput* in : inputs) {
       const double c0 = thread_cpu_us();
-      const PlanResult result = planner.plan(*in);
+      planner.plan(*in, result);
       cpu.push_back(thread_cpu_us() - c0);
       wall.push_back(result.timing.total_us);
       if (r == 0) {
@@ -182,13 +184,15 @@ int run_bench(const BenchOptions& o) {
       PlannerParams params = method.params;
       params.qp_backend = backend;
       Planner planner(params);
-      for (const auto& item : corpus) (void)planner.plan(item.input);  // warm-up pass
+      // One result kept across cycles (Planner::plan(input, out)), as a planning loop would.
+      PlanResult r;
+      for (const auto& item : corpus) planner.plan(item.input, r);  // warm-up pass
       std::map<std::string, Samples> by_group;
       Samples all;
       for (int c = 0; c < cycles; ++c) {
         const bench::CorpusItem& item = corpus[static_cast<std::size_t>(c) % corpus.size()];
         const double c0 = thread_cpu_us();
-        const PlanResult r = planner.plan(item.input);
+        planner.plan(item.input, r);
         const double cpu = thread_cpu_us() - c0;
         for (Samples* s : {&all, &by_group[item.group]}) {
           s->wall.push_back(r.timing.total_us);
