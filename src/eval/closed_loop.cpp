@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "asvp/data/methods.hpp"
+#include "episode_scene.hpp"
 
 namespace asvp::eval {
 
@@ -170,42 +171,9 @@ Magnitude magnitude(const std::vector<double>& values) {
 
 namespace {
 
-// Fixed-point number for the logs ("null" when not finite).
-void put(std::string& out, double v, int decimals = 3) {
-  if (!std::isfinite(v)) {
-    out += "null";
-    return;
-  }
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  // Avoid "-0.000".
-  if (buf[0] == '-') {
-    bool zero = true;
-    for (const char* p = buf + 1; *p; ++p) zero = zero && (*p == '0' || *p == '.');
-    if (zero) {
-      out += buf + 1;
-      return;
-    }
-  }
-  out += buf;
-}
-
-void put_string(std::string& out, const std::string& s) {
-  out += '"';
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  out += '"';
-}
+// The log's number and string writers are shared with the open-loop case files.
+using detail::put;
+using detail::put_string;
 
 void put_box(std::string& out, const LogBox& b) {
   out += "{\"lane\":";
@@ -245,10 +213,9 @@ std::string header_line(const sim::Simulator& sim, const ClosedLoopConfig& confi
   out += std::string(",\"see_behind\":") + (c.see_behind ? "true" : "false");
   out += ",\"step_fields\":[\"id\",\"x\",\"y\",\"heading\",\"speed\"]";
   out += ",\"trajectory_fields\":[\"t\",\"x\",\"y\",\"speed\",\"s\",\"d\"]";
-  out += ",\"voxel_fields\":[\"index\",\"lane\",\"s_lo\",\"s_hi\",\"d_lo\",\"d_hi\",\"front_agent\","
-         "\"rear_agent\"]";
+  out += std::string(",\"voxel_fields\":") + detail::kVoxelFields;
   out += ",\"derivative_fields\":[\"s_dot\",\"d_dot\",\"s_ddot\",\"d_ddot\",\"s_jerk\",\"d_jerk\"]";
-  out += ",\"agent_fields\":[\"id\",\"s\",\"d\",\"speed\",\"length\",\"width\",\"lanes\"]";
+  out += std::string(",\"agent_fields\":") + detail::kAgentFields;
   out += std::string(",\"log_voxels\":") + (config.log_all_voxels ? "\"all\"" : "\"chosen\"");
   out += ",\"vehicles\":[";
   bool first = true;
@@ -285,84 +252,6 @@ std::string step_line(const sim::Simulator& sim) {
   }
   out += "]}\n";
   return out;
-}
-
-// Every candidate, the scene's agents and (all_voxels) every voxel, compactly: rows of
-// numbers in the order the header's voxel_fields / agent_fields name.
-void put_scene(std::string& out, const CycleRecord& r, bool all_voxels) {
-  out += ",\"candidates\":[";
-  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
-    const LogCandidate& c = r.candidates[i];
-    if (i) out += ',';
-    out += "{\"behavior\":";
-    put_string(out, c.behavior);
-    out += ",\"failure\":";
-    put_string(out, c.failure);
-    out += ",\"reason\":";
-    put_string(out, c.reason);
-    // Six decimals: selection between candidates is often decided below 1e-3.
-    out += ",\"cost\":";
-    put(out, c.cost, 6);
-    out += ",\"selection_cost\":";
-    put(out, c.selection_cost, 6);
-    out += ",\"layers_used\":" + std::to_string(c.layers_used) +
-           ",\"tail_removals\":" + std::to_string(c.tail_removals) +
-           ",\"qps_solved\":" + std::to_string(c.qps_solved) + ",\"sequence\":";
-    if (c.sequence.empty()) {
-      out += "null";
-    } else {
-      out += "{\"voxels\":[";
-      for (std::size_t k = 0; k < c.sequence.size(); ++k) {
-        if (k) out += ',';
-        out += std::to_string(c.sequence[k]);
-      }
-      out += "],\"switch_layer\":" + std::to_string(c.switch_layer) + '}';
-    }
-    out += '}';
-  }
-  out += "],\"agents\":[";
-  for (std::size_t i = 0; i < r.agents.size(); ++i) {
-    const LogAgent& a = r.agents[i];
-    if (i) out += ',';
-    out += '[' + std::to_string(a.id) + ',';
-    put(out, a.s);
-    out += ',';
-    put(out, a.d);
-    out += ',';
-    put(out, a.speed);
-    out += ',';
-    put(out, a.length);
-    out += ',';
-    put(out, a.width);
-    out += ',' + std::to_string(a.lanes) + ']';
-  }
-  out += ']';
-  if (!all_voxels) return;
-  out += ",\"layers\":[";
-  for (std::size_t i = 0; i < r.layers.size(); ++i) {
-    const LogLayer& l = r.layers[i];
-    if (i) out += ',';
-    out += "{\"layer\":" + std::to_string(l.layer) + ",\"lt\":";
-    put(out, l.lt);
-    out += ",\"ut\":";
-    put(out, l.ut);
-    out += ",\"voxels\":[";
-    for (std::size_t k = 0; k < l.voxels.size(); ++k) {
-      const LogVoxel& v = l.voxels[k];
-      if (k) out += ',';
-      out += '[' + std::to_string(v.index) + ",\"" + v.lane + "\",";
-      put(out, v.s_lo);
-      out += ',';
-      put(out, v.s_hi);
-      out += ',';
-      put(out, v.d_lo);
-      out += ',';
-      put(out, v.d_hi);
-      out += ',' + std::to_string(v.front_agent) + ',' + std::to_string(v.rear_agent) + ']';
-    }
-    out += "]}";
-  }
-  out += ']';
 }
 
 std::string cycle_line(const CycleRecord& r, bool all_voxels) {
@@ -416,7 +305,7 @@ std::string cycle_line(const CycleRecord& r, bool all_voxels) {
     put_box(out, r.voxels[i]);
   }
   out += ']';
-  put_scene(out, r, all_voxels);
+  detail::put_scene(out, r.candidates, r.agents, all_voxels ? &r.layers : nullptr);
   out += "}\n";
   return out;
 }

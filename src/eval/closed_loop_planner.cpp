@@ -8,6 +8,7 @@
 #include "asvp/eval/closed_loop.hpp"
 #include "asvp/planner.hpp"
 #include "asvp/road.hpp"
+#include "episode_scene.hpp"
 
 namespace asvp::eval {
 
@@ -36,53 +37,6 @@ namespace {
 
 LogBox box_of(LaneTag lane, int layer, double lt, double ut, const Interval& s, const Interval& d) {
   return LogBox{to_string(lane), layer, lt, ut, s.lo, s.hi, d.lo, d.hi};
-}
-
-int agent_id(const Scene& scene, int index) {
-  return index >= 0 && static_cast<std::size_t>(index) < scene.agents.size()
-             ? scene.agents[static_cast<std::size_t>(index)].id
-             : -1;
-}
-
-// What the viewer needs to show the cycle as `asvp plan --json` shows one: every candidate,
-// every voxel, the agents as the stages saw them (filled also without a trajectory, so that
-// a failed cycle shows why).
-void record_scene(const PlanResult& result, CycleRecord& record) {
-  for (const Candidate& c : result.candidates) {
-    LogCandidate k;
-    k.behavior = to_string(c.behavior);
-    k.failure = to_string(c.failure);
-    k.reason = c.reason;
-    k.cost = c.sequence_cost;
-    k.selection_cost = c.selection_cost;
-    k.layers_used = c.layers_used;
-    k.tail_removals = c.tail_removals;
-    k.qps_solved = c.qps_solved;
-    if (c.sequence) {
-      k.sequence = c.sequence->voxels;
-      k.switch_layer = c.sequence->switch_layer;
-    }
-    record.candidates.push_back(std::move(k));
-  }
-  for (const VoxelLayer& layer : result.voxels.layers) {
-    LogLayer l;
-    l.layer = layer.layer;
-    l.lt = layer.lt;
-    l.ut = layer.ut;
-    l.voxels.reserve(layer.voxels.size());
-    for (const Voxel& v : layer.voxels) {
-      l.voxels.push_back(LogVoxel{to_string(v.lane)[0], v.index, v.s.lo, v.s.hi, v.d.lo, v.d.hi,
-                                  agent_id(result.scene, v.front_agent),
-                                  agent_id(result.scene, v.rear_agent)});
-    }
-    record.layers.push_back(std::move(l));
-  }
-  for (const FrenetAgent& a : result.scene.agents) {
-    const int lanes = (a.in_lane[static_cast<std::size_t>(LaneTag::kRight)] ? 1 : 0) +
-                      (a.in_lane[static_cast<std::size_t>(LaneTag::kCurrent)] ? 2 : 0) +
-                      (a.in_lane[static_cast<std::size_t>(LaneTag::kLeft)] ? 4 : 0);
-    record.agents.push_back(LogAgent{a.id, a.s, a.d, a.speed, a.length, a.width, lanes});
-  }
 }
 
 }  // namespace
@@ -131,7 +85,7 @@ sim::EgoCommand PlannerController::plan(const sim::SimSnapshot& snapshot, CycleR
   record.qps = result.qps_solved;
   record.message = result.message;
 
-  if (detail) record_scene(result, record);
+  if (detail) detail::record_scene(result, record.candidates, record.layers, record.agents);
 
   sim::EgoCommand command;
   const double wheelbase = im.params.wheelbase;

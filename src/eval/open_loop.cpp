@@ -15,6 +15,7 @@
 #include "asvp/planner.hpp"
 #include "asvp/sim/kinematics.hpp"
 #include "asvp/sim/random.hpp"
+#include "episode_scene.hpp"
 #include "open_loop_geometry.hpp"
 
 namespace asvp::eval {
@@ -505,6 +506,15 @@ CaseResult run_case(const ReplayScene& rscene, const ReplayCase& replay, const s
       log.agents = static_cast<int>(input.agents.size());
       log.plan_us = result.timing.total_us;
       log.message = result.message;
+      if (config.keep_detail) {
+        // The same scene record as the closed-loop episode log (the viewer's cycle panel).
+        log.ego_s = result.scene.ego.s;
+        log.ego_d = result.scene.ego.d;
+        log.lanes = result.scene.lanes;
+        std::vector<LogLayer> layers;
+        detail::record_scene(result, log.candidates, layers, log.scene_agents);
+        if (config.log_all_voxels) log.layers = std::move(layers);
+      }
       R.plan_us.push_back(result.timing.total_us);
       ++R.statuses[log.status_name];
       if (!result.ok()) ++R.failed_cycles;

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "asvp/eval/open_loop.hpp"
+#include "episode_scene.hpp"
 #include "open_loop_geometry.hpp"
 
 namespace asvp::eval {
@@ -102,6 +103,46 @@ Json metrics_json(const DriverMetrics& m) {
   j["jerk_max"] = m.jerk.max_abs;
   j["end_lane"] = m.end_lane;
   return j;
+}
+
+// One cycle of a case file: what it did, then the planner's scene as the closed-loop episode
+// log has it (detail::put_scene), with the ego and the lane bands in the same frame.
+std::string cycle_json(const CycleLog& c, const OpenLoopConfig& config) {
+  using detail::put;
+  using detail::put_string;
+  std::string out = "{\"t\":";
+  put(out, c.time);
+  out += ",\"status\":";
+  put_string(out, c.status_name);
+  out += c.fallback ? ",\"fallback\":true" : ",\"fallback\":false";
+  out += c.has_trajectory ? ",\"has_trajectory\":true" : ",\"has_trajectory\":false";
+  out += ",\"behavior\":";
+  put_string(out, c.behavior);
+  out += ",\"target_lane\":" + std::to_string(c.target_lane) + ",\"ego_lane\":" + std::to_string(c.ego_lane) +
+         ",\"agents_given\":" + std::to_string(c.agents) + ",\"message\":";
+  put_string(out, c.message);
+  out += ",\"ego\":{\"s\":";
+  put(out, c.ego_s);
+  out += ",\"d\":";
+  put(out, c.ego_d);
+  out += "},\"lanes\":[";
+  for (std::size_t k = 0; k < c.lanes.size(); ++k) {
+    const LaneBand& b = c.lanes[k];
+    if (k) out += ',';
+    out += b.exists ? "[1," : "[0,";
+    out += std::to_string(b.lane_index);
+    out += ',';
+    put(out, b.centre);
+    out += ',';
+    put(out, b.d.lo);
+    out += ',';
+    put(out, b.d.hi);
+    out += ']';
+  }
+  out += ']';
+  detail::put_scene(out, c.candidates, c.scene_agents, config.log_all_voxels ? &c.layers : nullptr);
+  out += '}';
+  return out;
 }
 
 void write_file(const std::filesystem::path& p, const std::string& text, std::vector<std::string>& written) {
@@ -221,8 +262,13 @@ std::string table_markdown(const std::vector<GroupSummary>& rows) {
         out += " - | - | - | - |";
         continue;
       }
-      out += " " + (human ? std::string("-") : pct(g->success)) + " | " + (human ? std::string("-") : pct(g->failure)) +
-             " | " + pct(g->risk) + " | " + fmt("%.2f", g->efficiency) + " |";
+      // Appended piece by piece: g++ 12 flags `" " + std::string` here as an overlapping
+      // memcpy (-Wrestrict, a known false positive) once the function is inlined differently.
+      out += ' ';
+      out += human ? std::string("-") : pct(g->success);
+      out += " | ";
+      out += human ? std::string("-") : pct(g->failure);
+      out += " | " + pct(g->risk) + " | " + fmt("%.2f", g->efficiency) + " |";
     }
     out += "\n";
   }
@@ -368,21 +414,6 @@ std::string case_json(const CaseResult& r, const ReplayScene& scene, const OpenL
     }
     j["planner"] = metrics_json(r.planner);
     j["human"] = metrics_json(r.human);
-    Json cycles = Json::array();
-    for (const CycleLog& c : r.cycle_log) {
-      Json cj;
-      cj["t"] = c.time;
-      cj["status"] = c.status_name;
-      cj["fallback"] = c.fallback;
-      cj["has_trajectory"] = c.has_trajectory;
-      cj["behavior"] = c.behavior;
-      cj["target_lane"] = c.target_lane;
-      cj["ego_lane"] = c.ego_lane;
-      cj["agents"] = c.agents;
-      cj["message"] = c.message;
-      cycles.push_back(cj);
-    }
-    j["cycles"] = cycles;
     j["track_columns"] = Json::array({"t", "x", "y", "heading", "speed", "accel", "lane", "response_time", "front_id"});
     j["ego_track"] = track_json(r.ego_track);
     j["human_track"] = track_json(r.human_track);
@@ -411,7 +442,23 @@ std::string case_json(const CaseResult& r, const ReplayScene& scene, const OpenL
     }
     j["agent_columns"] = Json::array({"t", "x", "y", "heading", "speed"});
     j["agents"] = agents;
-    return j.dump(1);
+    j["voxel_fields"] = Json::parse(detail::kVoxelFields);
+    j["agent_fields"] = Json::parse(detail::kAgentFields);
+    j["lane_fields"] = Json::array({"exists", "lane_index", "centre", "d_lo", "d_hi"});
+    j["log_voxels"] = config.log_all_voxels ? "all" : "chosen";
+    // The cycles last, one line each, written by the closed-loop episode log's writer: the
+    // same layout for the viewer, and compact (indented, every number of the voxel rows
+    // would take a line of its own).
+    std::string out = j.dump(1);
+    out.pop_back();  // the closing brace (dump() ends "\n}")
+    out.pop_back();
+    out += ",\n \"cycles\": [";
+    for (std::size_t k = 0; k < r.cycle_log.size(); ++k) {
+      out += k ? ",\n  " : "\n  ";
+      out += cycle_json(r.cycle_log[k], config);
+    }
+    out += r.cycle_log.empty() ? "]\n}" : "\n ]\n}";
+    return out;
   } catch (const std::exception& e) {
     return std::string("{\"error\": \"") + e.what() + "\"}";
   }

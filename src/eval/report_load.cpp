@@ -182,6 +182,31 @@ std::vector<Box> voxel_layers(const Json& layers, const std::vector<std::string>
   return out;
 }
 
+// The planner's scene agents of a log: rows in the order of `fields` (lanes: 1 R, 2 C, 4 L).
+std::vector<AgentView> agent_rows(const Json& rows, const std::vector<std::string>& fields) {
+  std::vector<AgentView> out;
+  for (const Json& row : rows) {
+    if (!row.is_array()) continue;
+    AgentView a;
+    for (std::size_t k = 0; k < fields.size() && k < row.size(); ++k) {
+      const std::string& fld = fields[k];
+      const double v = num(row[k]);
+      if (fld == "id") a.id = static_cast<int>(std::lround(v));
+      else if (fld == "s") a.s = v;
+      else if (fld == "d") a.d = v;
+      else if (fld == "speed") a.speed = v;
+      else if (fld == "length") a.length = v;
+      else if (fld == "width") a.width = v;
+      else if (fld == "lanes") {
+        const int bits = static_cast<int>(std::lround(v));
+        for (int b = 0; b < 3; ++b) a.in_lane[static_cast<std::size_t>(b)] = (bits >> b) & 1;
+      }
+    }
+    out.push_back(a);
+  }
+  return out;
+}
+
 std::vector<CandidateView> candidates_of(const Json& cands) {
   std::vector<CandidateView> out;
   if (!cands.is_array()) return out;
@@ -421,25 +446,7 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
       // The planner's own scene agents (logs since the candidates were added); else they are
       // reconstructed from the poses below.
       if (const auto it = j.find("agents"); it != j.end() && it->is_array()) {
-        for (const Json& row : *it) {
-          if (!row.is_array()) continue;
-          AgentView a;
-          for (std::size_t k = 0; k < agent_fields.size() && k < row.size(); ++k) {
-            const std::string& fld = agent_fields[k];
-            const double v = num(row[k]);
-            if (fld == "id") a.id = static_cast<int>(std::lround(v));
-            else if (fld == "s") a.s = v;
-            else if (fld == "d") a.d = v;
-            else if (fld == "speed") a.speed = v;
-            else if (fld == "length") a.length = v;
-            else if (fld == "width") a.width = v;
-            else if (fld == "lanes") {
-              const int bits = static_cast<int>(std::lround(v));
-              for (int b = 0; b < 3; ++b) a.in_lane[static_cast<std::size_t>(b)] = (bits >> b) & 1;
-            }
-          }
-          c.agents.push_back(a);
-        }
+        c.agents = agent_rows(*it, agent_fields);
         agents_logged.push_back(1);
       } else {
         agents_logged.push_back(0);
@@ -731,8 +738,6 @@ Episode parse_open_loop(const Json& j, const std::string& name, const LoadOption
     e.info.push_back({"outcome", flag(*it, "success") ? "success" : flag(*it, "collision") ? "collision"
                                    : flag(*it, "planning_failure") ? "planning failure" : "missed target"});
   }
-  e.notes.push_back("the case JSON holds no road geometry, no trajectories and no voxels: the replay shows the "
-                    "vehicles only, the cycle views are empty");
   e.notes.push_back("the ego's footprint is not in the case JSON: drawn as 4.88 x 1.90 m");
   const int vehicle = integer(j, "vehicle");
   e.vehicles.push_back(VehicleInfo{vehicle, 4.88, 1.9, "ego"});
@@ -782,10 +787,46 @@ Episode parse_open_loop(const Json& j, const std::string& name, const LoadOption
       }
     return best;
   };
+  const auto fields = [&](const char* key, std::vector<std::string> fallback) {
+    if (const auto it = j.find(key); it != j.end() && it->is_array()) return it->get<std::vector<std::string>>();
+    return fallback;
+  };
+  const std::vector<std::string> voxel_fields =
+      fields("voxel_fields", {"index", "lane", "s_lo", "s_hi", "d_lo", "d_hi", "front_agent", "rear_agent"});
+  const std::vector<std::string> agent_fields = fields("agent_fields", {"id", "s", "d", "speed", "length", "width", "lanes"});
+  bool any_scene = false, any_all = false;
   std::vector<double> times;
   if (const auto it = j.find("cycles"); it != j.end() && it->is_array()) {
     for (const Json& cj : *it) {
       CycleView c;
+      // The planner's scene (case files since the candidates were added), in the Frenet frame
+      // of the ego lane at the instant; layout as in the closed-loop episode log.
+      if (const auto ego = cj.find("ego"); ego != cj.end() && ego->is_object()) {
+        c.ego_s = num(*ego, "s");
+        c.ego_d = num(*ego, "d");
+      }
+      if (const auto lanes = cj.find("lanes"); lanes != cj.end() && lanes->is_array()) {
+        for (std::size_t k = 0; k < 3 && k < lanes->size(); ++k) {
+          const Json& row = (*lanes)[k];
+          if (!row.is_array() || row.size() < 5) continue;
+          LaneBandView& b = c.lanes[k];
+          b.exists = num(row[0]) != 0.0;
+          b.lane_index = static_cast<int>(std::lround(num(row[1], -1.0)));
+          b.centre = num(row[2]);
+          b.d_lo = num(row[3]);
+          b.d_hi = num(row[4]);
+        }
+      }
+      if (const auto layers = cj.find("layers"); layers != cj.end() && layers->is_array()) {
+        c.voxels = voxel_layers(*layers, voxel_fields);
+        c.has_all_voxels = true;
+        any_all = true;
+      }
+      if (const auto cands = cj.find("candidates"); cands != cj.end()) c.candidates = candidates_of(*cands);
+      if (const auto agents_it = cj.find("agents"); agents_it != cj.end() && agents_it->is_array()) {
+        c.agents = agent_rows(*agents_it, agent_fields);
+        for (AgentView& a : c.agents) a.ignored_in_current = a.in_lane[1] && a.s < c.ego_s;
+      }
       c.t = num(cj, "t");
       c.status = text(cj, "status", "success");
       c.fallback = flag(cj, "fallback");
@@ -793,6 +834,13 @@ Episode parse_open_loop(const Json& j, const std::string& name, const LoadOption
       c.ego_lane = integer(cj, "ego_lane", -1);
       c.target_lane = integer(cj, "target_lane", -1);
       c.message = text(cj, "message");
+      // The chosen sequence: the chosen candidate's voxels (a fallback or a cycle without a
+      // trajectory has none; its candidates still say why).
+      if (!c.fallback && flag(cj, "has_trajectory", true))
+        for (const CandidateView& cand : c.candidates)
+          if (cand.behavior == c.behavior && cand.failure == "none") c.sequence = sequence_boxes(c.voxels, cand);
+      c.has_detail = !c.candidates.empty() || c.has_all_voxels;
+      any_scene = any_scene || c.has_detail;
       c.step = static_cast<long>(e.cycles.size());
       c.frame = static_cast<int>(e.cycles.size());
       times.push_back(c.t);
@@ -813,6 +861,14 @@ Episode parse_open_loop(const Json& j, const std::string& name, const LoadOption
   }
   for (CycleView& c : e.cycles)
     if (c.frame >= static_cast<int>(e.frames.size())) c.frame = -1;
+  e.notes.push_back("the case JSON holds no road geometry and no planned trajectories: the replay shows the vehicles "
+                    "only, the s-t and d-t views have no planned curve and no corridor, the profiles are empty");
+  if (!any_scene)
+    e.notes.push_back("candidates, voxels and the planner's agents: not in the case JSON (an older asvp open-loop): "
+                      "the cycle views are empty");
+  else if (!any_all)
+    e.notes.push_back("all voxels of a cycle: not in the case JSON (written without them): the s-t views show the "
+                      "planner's agents only");
   return e;
 }
 

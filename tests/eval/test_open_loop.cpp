@@ -8,11 +8,15 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "asvp/data/commonroad.hpp"
 #include "asvp/eval/open_loop.hpp"
+#include "asvp/eval/report.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -337,6 +341,137 @@ TEST(OpenLoopSmoke, TwoShippedScenes) {
       EXPECT_EQ(r.cycles, static_cast<int>(std::lround(r.replay.window / 0.2))) << r.replay.id;
     }
   }
+}
+
+// ------------------------------------------------------------------ the case file
+
+/// The lane change scene with a slower vehicle (id 2) ahead in the start lane: the voxels of
+/// lane 0 are bounded by it, the planner's scene has an agent.
+ReplayScene lane_change_behind_a_slower_vehicle() {
+  ReplayScene s = lane_change_scene();
+  s.scene.vehicles.push_back(vehicle(2, 100, 0.1, [](double t) { return Motion{45.0 + 9.0 * t, 0.0, 9.0, 0.0}; }));
+  s.only_ego = 1;
+  return s;
+}
+
+TEST(OpenLoopCaseFile, EveryCycleHasItsCandidatesConsistentWithItsVoxels) {
+  using Json = nlohmann::json;
+  const ReplayScene scene = lane_change_behind_a_slower_vehicle();
+  OpenLoopConfig config;
+  const auto cases = asvp::eval::enumerate_cases({scene}, config);
+  ASSERT_EQ(cases.size(), 1u);
+  const auto r = asvp::eval::run_case(scene, cases[0], "asvp", asvp::PlannerParams{}, config);
+  ASSERT_FALSE(r.error) << r.error_message;
+  const std::string text = asvp::eval::case_json(r, scene, config);
+  EXPECT_EQ(text, asvp::eval::case_json(r, scene, config));  // deterministic
+  const Json j = Json::parse(text);
+  EXPECT_EQ(j["log_voxels"], "all");
+  ASSERT_EQ(j["cycles"].size(), static_cast<std::size_t>(r.cycles));
+  std::size_t left_cycles = 0, bounded_by_2 = 0;
+  for (std::size_t k = 0; k < j["cycles"].size(); ++k) {
+    const Json& c = j["cycles"][k];
+    ASSERT_EQ(c["candidates"].size(), 3u) << k;
+    EXPECT_EQ(c["candidates"][0]["behavior"], "keep");
+    EXPECT_EQ(c["candidates"][1]["behavior"], "left");
+    EXPECT_EQ(c["candidates"][2]["behavior"], "right");
+    // Two lanes: in lane 0 the right neighbour is missing (and the right candidate says so),
+    // in lane 1 the left one.
+    const bool in_0 = c["ego_lane"] == 0;
+    EXPECT_EQ(c["lanes"][0][0], in_0 ? 0 : 1) << k;
+    EXPECT_EQ(c["lanes"][2][0], in_0 ? 1 : 0) << k;
+    EXPECT_EQ(c["candidates"][in_0 ? 2 : 1]["failure"], "no_lane") << k;
+    std::set<int> agent_ids;
+    for (const Json& a : c["agents"]) agent_ids.insert(a[0].get<int>());
+    EXPECT_LE(agent_ids.size(), 1u);
+    // Every voxel overlaps the band of its lane, and the agents bounding it are in the scene.
+    std::size_t voxels = 0;
+    for (const Json& layer : c["layers"]) {
+      for (const Json& v : layer["voxels"]) {
+        ++voxels;
+        const std::string lane = v[1].get<std::string>();
+        const Json& band = c["lanes"][lane == "R" ? 0 : lane == "C" ? 1 : 2];
+        EXPECT_EQ(band[0], 1) << k << " voxel in a lane that does not exist";
+        EXPECT_LE(v[2].get<double>(), v[3].get<double>());
+        // Ego-centre bounds: they may reach beyond the band (towards a neighbour), not miss it.
+        EXPECT_LT(v[4].get<double>(), band[4].get<double>()) << k;
+        EXPECT_GT(v[5].get<double>(), band[3].get<double>()) << k;
+        for (const std::size_t side : {6u, 7u}) {
+          if (v[side] != -1) {
+            EXPECT_EQ(agent_ids.count(v[side].get<int>()), 1u) << k;
+          }
+        }
+        if (v[6] == 2) ++bounded_by_2;
+      }
+    }
+    EXPECT_GT(voxels, 0u) << k;
+    // The chosen candidate's sequence: one voxel index per layer, each found in that layer,
+    // in the lanes its behaviour allows (keep: C only; left: C then L), the first one holding
+    // the ego.
+    if (c["status"] != "success" || c["fallback"].get<bool>()) continue;
+    const std::string behavior = c["behavior"].get<std::string>();
+    const Json& chosen = c["candidates"][behavior == "keep" ? 0 : behavior == "left" ? 1 : 2];
+    EXPECT_EQ(chosen["failure"], "none") << k;
+    const Json& ids = chosen["sequence"]["voxels"];
+    ASSERT_FALSE(ids.empty()) << k;
+    ASSERT_LE(ids.size(), c["layers"].size()) << k;
+    std::string lanes;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const Json* row = nullptr;
+      for (const Json& v : c["layers"][i]["voxels"])
+        if (v[0] == ids[i]) row = &v;
+      ASSERT_NE(row, nullptr) << k << " layer " << i;
+      lanes += (*row)[1].get<std::string>();
+      if (i == 0) {
+        EXPECT_GE(c["ego"]["s"].get<double>(), (*row)[2].get<double>() - 1e-3) << k;
+        EXPECT_LE(c["ego"]["s"].get<double>(), (*row)[3].get<double>() + 1e-3) << k;
+      }
+    }
+    if (behavior == "keep") {
+      EXPECT_EQ(lanes.find_first_not_of('C'), std::string::npos) << k << " " << lanes;
+    } else {
+      ++left_cycles;
+      EXPECT_EQ(behavior, "left");
+      EXPECT_EQ(lanes.find_first_not_of("CL"), std::string::npos) << k << " " << lanes;
+      EXPECT_NE(lanes.find('L'), std::string::npos) << k << " " << lanes;
+    }
+  }
+  EXPECT_GT(left_cycles, 0u) << "the case changes to lane 1";
+  EXPECT_GT(bounded_by_2, 0u) << "vehicle 2 bounds voxels of lane 0";
+
+  // What the viewer makes of it: the same voxels, the chosen sequence, the agents.
+  const auto e = asvp::eval::report::parse_episode(text, "asvp_change.json");
+  ASSERT_EQ(e.cycles.size(), j["cycles"].size());
+  for (std::size_t k = 0; k < e.cycles.size(); ++k) {
+    const Json& c = j["cycles"][k];
+    const auto& v = e.cycles[k];
+    EXPECT_TRUE(v.has_detail);
+    EXPECT_TRUE(v.has_all_voxels);
+    EXPECT_EQ(v.candidates.size(), 3u);
+    EXPECT_EQ(v.agents.size(), c["agents"].size());
+    std::size_t voxels = 0;
+    for (const Json& layer : c["layers"]) voxels += layer["voxels"].size();
+    EXPECT_EQ(v.voxels.size(), voxels) << k;
+    if (c["status"] == "success" && !c["fallback"].get<bool>()) {
+      const std::string behavior = c["behavior"].get<std::string>();
+      const Json& chosen = c["candidates"][behavior == "keep" ? 0 : behavior == "left" ? 1 : 2];
+      EXPECT_EQ(v.sequence.size(), chosen["sequence"]["voxels"].size()) << k;
+    }
+  }
+
+  // Without the voxels: the same candidates and agents, no layers, a smaller file.
+  OpenLoopConfig chosen_only = config;
+  chosen_only.log_all_voxels = false;
+  const auto r2 = asvp::eval::run_case(scene, cases[0], "asvp", asvp::PlannerParams{}, chosen_only);
+  const std::string small = asvp::eval::case_json(r2, scene, chosen_only);
+  const Json j2 = Json::parse(small);
+  EXPECT_EQ(j2["log_voxels"], "chosen");
+  ASSERT_EQ(j2["cycles"].size(), j["cycles"].size());
+  for (std::size_t k = 0; k < j2["cycles"].size(); ++k) {
+    EXPECT_FALSE(j2["cycles"][k].contains("layers"));
+    EXPECT_EQ(j2["cycles"][k]["candidates"], j["cycles"][k]["candidates"]);
+    EXPECT_EQ(j2["cycles"][k]["agents"], j["cycles"][k]["agents"]);
+  }
+  EXPECT_LT(small.size(), text.size());
 }
 
 }  // namespace

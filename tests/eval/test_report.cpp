@@ -486,6 +486,79 @@ TEST(ReportLoad, OpenLoopCase) {
   }
 }
 
+// The same case with the planner's scene per cycle, as `asvp open-loop` writes it since the
+// candidates were added: cycle 0 planned (two voxel layers, keep chosen, an agent ahead in C
+// and one behind in C), cycle 1 had no trajectory (invalid input: nothing attempted, no
+// voxels).
+std::string open_loop_case_with_scene() {
+  std::string s = kOpenLoopCase;
+  const std::string c0 = R"({"t":0.000,"status":"success","fallback":false,"has_trajectory":true,"behavior":"keep","target_lane":2,"ego_lane":2,"agents_given":2,"message":"","ego":{"s":100.000,"d":0.100},"lanes":[[1,1,-3.500,-5.250,-1.750],[1,2,0.000,-1.750,1.750],[0,-1,3.500,1.750,5.250]],"candidates":[{"behavior":"keep","failure":"none","reason":"","cost":0.012345,"selection_cost":0.012345,"layers_used":2,"tail_removals":0,"qps_solved":2,"sequence":{"voxels":[1,0],"switch_layer":-1}},{"behavior":"left","failure":"no_lane","reason":"no left lane","cost":0.000000,"selection_cost":0.000000,"layers_used":0,"tail_removals":0,"qps_solved":0,"sequence":null},{"behavior":"right","failure":"no_sequence","reason":"blocked","cost":0.000000,"selection_cost":0.000000,"layers_used":0,"tail_removals":0,"qps_solved":0,"sequence":null}],"agents":[[512,140.000,0.000,10.000,5.500,2.100,2],[513,90.000,0.200,12.000,4.500,1.800,3]],"layers":[{"layer":0,"lt":0.000,"ut":1.000,"voxels":[[0,"R",80.000,150.000,-4.300,-2.700,-1,-1],[1,"C",95.000,130.000,-0.800,0.800,512,-1]]},{"layer":1,"lt":1.000,"ut":2.000,"voxels":[[0,"C",100.000,140.000,-0.800,0.800,512,-1]]}]})";
+  const std::string c1 = R"({"t":0.200,"status":"invalid_input","fallback":false,"has_trajectory":false,"behavior":"keep","target_lane":-1,"ego_lane":-1,"agents_given":0,"message":"ego off the road","ego":{"s":0.000,"d":0.000},"lanes":[[0,-1,0.000,0.000,0.000],[0,-1,0.000,0.000,0.000],[0,-1,0.000,0.000,0.000]],"candidates":[{"behavior":"keep","failure":"not_attempted","reason":"","cost":0.000000,"selection_cost":0.000000,"layers_used":0,"tail_removals":0,"qps_solved":0,"sequence":null},{"behavior":"left","failure":"not_attempted","reason":"","cost":0.000000,"selection_cost":0.000000,"layers_used":0,"tail_removals":0,"qps_solved":0,"sequence":null},{"behavior":"right","failure":"not_attempted","reason":"","cost":0.000000,"selection_cost":0.000000,"layers_used":0,"tail_removals":0,"qps_solved":0,"sequence":null}],"agents":[],"layers":[]})";
+  const std::size_t a = s.find("\"cycles\":[");
+  const std::size_t b = s.find("],\n \"track_columns\"");
+  s.replace(a, b - a + 1, "\"cycles\":[" + c0 + "," + c1 + "]");
+  return s;
+}
+
+TEST(ReportLoad, OpenLoopCaseWithCandidatesVoxelsAndAgents) {
+  const Episode e = parse_episode(open_loop_case_with_scene(), "asvp_S_v7_s0.json", no_csv());
+  ASSERT_EQ(e.cycles.size(), 2u);
+  const CycleView& c = e.cycles[0];
+  EXPECT_TRUE(c.has_detail);
+  EXPECT_TRUE(c.has_all_voxels);
+  EXPECT_DOUBLE_EQ(c.ego_s, 100.0);
+  EXPECT_DOUBLE_EQ(c.ego_d, 0.1);
+  EXPECT_TRUE(c.lanes[0].exists);
+  EXPECT_EQ(c.lanes[0].lane_index, 1);
+  EXPECT_DOUBLE_EQ(c.lanes[0].d_lo, -5.25);
+  EXPECT_FALSE(c.lanes[2].exists);
+  ASSERT_EQ(c.voxels.size(), 3u);
+  EXPECT_EQ(c.voxels[0].lane, 'R');
+  EXPECT_EQ(c.voxels[2].layer, 1);
+  EXPECT_DOUBLE_EQ(c.voxels[2].lt, 1.0);
+  EXPECT_EQ(c.voxels[1].front_agent, 512);
+  ASSERT_EQ(c.candidates.size(), 3u);
+  EXPECT_EQ(c.candidates[1].failure, "no_lane");
+  EXPECT_DOUBLE_EQ(c.candidates[0].cost, 0.012345);
+  // The chosen sequence (keep: voxel 1 of layer 0, voxel 0 of layer 1) looked up in the layers.
+  ASSERT_EQ(c.sequence.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.sequence[0].s_lo, 95.0);
+  EXPECT_EQ(c.sequence[0].lane, 'C');
+  EXPECT_DOUBLE_EQ(c.sequence[1].s_hi, 140.0);
+  ASSERT_EQ(c.agents.size(), 2u);
+  EXPECT_EQ(c.agents[0].id, 512);
+  EXPECT_TRUE(c.agents[0].in_lane[1]);
+  EXPECT_FALSE(c.agents[0].in_lane[0]);
+  EXPECT_FALSE(c.agents[0].ignored_in_current);  // ahead
+  EXPECT_TRUE(c.agents[1].in_lane[0] && c.agents[1].in_lane[1]);
+  EXPECT_TRUE(c.agents[1].ignored_in_current);   // behind the ego in its lane
+  EXPECT_FALSE(c.agents_reconstructed);
+  // The cycle without a trajectory: its candidates (why), no sequence, no voxels.
+  const CycleView& n = e.cycles[1];
+  EXPECT_EQ(n.status, "invalid_input");
+  EXPECT_TRUE(n.has_detail);
+  EXPECT_TRUE(n.sequence.empty());
+  EXPECT_TRUE(n.voxels.empty());
+  ASSERT_EQ(n.candidates.size(), 3u);
+  EXPECT_EQ(n.candidates[0].failure, "not_attempted");
+  // The page gets both cycles' detail: 3 voxels and 2 sequence boxes in cycle 0, none in 1.
+  const Json j = Json::parse(report_data_json(e));
+  ASSERT_EQ(j["details"].size(), 2u);
+  EXPECT_EQ(ints(j["details"][0]["vox"].get<std::string>(), false).size(), 3u * 11u);
+  EXPECT_EQ(ints(j["details"][0]["seq"].get<std::string>(), false).size(), 2u * 11u);
+  EXPECT_EQ(j["details"][0]["cand"].size(), 3u);
+  EXPECT_EQ(ints(j["details"][0]["agents"].get<std::string>(), false).size(), 2u * 7u);
+  EXPECT_TRUE(ints(j["details"][1]["vox"].get<std::string>(), false).empty());
+  EXPECT_EQ(j["details"][1]["cand"].size(), 3u);
+  EXPECT_NO_THROW((void)report_html(e));
+  // The old case files (no scene) still load, with empty cycle views and a note saying so.
+  const Episode old = parse_episode(kOpenLoopCase, "asvp_S_v7_s0.json", no_csv());
+  EXPECT_FALSE(old.cycles[0].has_detail);
+  bool noted = false;
+  for (const std::string& note : old.notes) noted = noted || note.find("not in the case JSON") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
 // ------------------------------------------------------------------ derived series
 
 TEST(ReportAnalysis, FiniteDifferencesOfPolynomials) {

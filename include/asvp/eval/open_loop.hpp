@@ -63,6 +63,7 @@
 #include "asvp/data/commonroad.hpp"
 #include "asvp/eval/closed_loop.hpp"
 #include "asvp/params.hpp"
+#include "asvp/scene.hpp"
 
 namespace asvp::eval {
 
@@ -97,6 +98,9 @@ struct OpenLoopConfig {
   double lane_smoothing = 0.5;   ///< Half window of the position average for recorded lanes [s].
   bool ego_shape_from_vehicle = true; ///< Ego footprint = the recorded vehicle's (else params').
   bool keep_detail = true;       ///< Keep trajectories and cycle logs in CaseResult (for the JSON).
+  /// With keep_detail: each cycle log also keeps every voxel (CycleLog::layers); false keeps
+  /// the candidates, agents and lanes only (smaller case files, see docs/open-loop.md).
+  bool log_all_voxels = true;
 
   /// First setting that is not usable, or nullopt.
   [[nodiscard]] std::optional<std::string> validate() const;
@@ -172,6 +176,13 @@ struct CycleLog {
   int agents = 0;            ///< Agents given to the planner.
   double plan_us = 0.0;      ///< PlanResult::timing.total_us (not deterministic).
   std::string message;       ///< PlanResult::message.
+  // --- the planner's scene (config.keep_detail), as the closed-loop episode log has it; in
+  // the Frenet frame of the ego lane's reference line at the planning instant.
+  double ego_s = 0.0, ego_d = 0.0;     ///< Ego centre [m].
+  std::array<LaneBand, 3> lanes{};     ///< R, C, L bands [m].
+  std::vector<LogCandidate> candidates; ///< Every behaviour, in Behavior order.
+  std::vector<LogAgent> scene_agents;  ///< The agents the planner's scene kept.
+  std::vector<LogLayer> layers;        ///< Every voxel (config.log_all_voxels).
 };
 
 /// One sample of a driven or recorded track.
