@@ -16,6 +16,7 @@ option(ASVP_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
 option(ASVP_BUILD_PYTHON "Build the pybind11 module" OFF)
 option(ASVP_WERROR "Treat warnings as errors" OFF)
 option(ASVP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ASVP_BUILD_FUZZERS "Build the libFuzzer targets (needs clang; see fuzz/CMakeLists.txt)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

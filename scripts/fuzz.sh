@@ -12,7 +12,9 @@
 #   -j N         parallel fuzzing jobs per target (libFuzzer -fork=N; default 1)
 #   --build-only configure and build, do not run
 #   --no-build   run the targets as built in the build directory (no rebuild)
-#   --merge      afterwards, minimise the working corpus into fuzz/corpus/<target> (-merge=1)
+#   --merge      afterwards, minimise the working corpus (-merge=1) and add the new inputs of at
+#                most --merge-max-bytes (default 2048) to fuzz/corpus/<target>, except inputs
+#                sharing a line with a seed made from ../shared/data (never copied into the repo)
 #   --max-len N  largest generated input in bytes (default 4096)
 #
 # Needs Debian's clang and libclang-rt-14-dev (the libFuzzer runtime); llvm-symbolizer (package
@@ -27,6 +29,7 @@ build_only=0
 no_build=0
 merge=0
 max_len=4096
+merge_max_bytes=2048
 all_targets=(planner snapshot commonroad ngsim highd citysim i80_pairs params)
 args=()
 while (($#)); do
@@ -37,7 +40,8 @@ while (($#)); do
     --no-build) no_build=1; shift ;;
     --merge) merge=1; shift ;;
     --max-len) max_len=$2; shift 2 ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    --merge-max-bytes) merge_max_bytes=$2; shift 2 ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) args+=("$1"); shift ;;
   esac
 done
@@ -141,7 +145,27 @@ for t in "${targets[@]}"; do
     mkdir -p "$build/fuzz-merged/$t"
     "$build/fuzz/asvp_fuzz_$t" -merge=1 -max_len="$max_len" "$build/fuzz-merged/$t" "$here/fuzz/corpus/$t" "$work" \
       >"$build/fuzz-merge-$t.log" 2>&1 || true
-    cp -n "$build/fuzz-merged/$t"/* "$here/fuzz/corpus/$t/" 2>/dev/null || true
+    # Only small files, and nothing carrying recorded data: an input sharing a line of 16 or
+    # more characters with a seed made from ../shared/data stays in the build directory.
+    added=0
+    shared_lines="$build/fuzz-merged/$t.shared-lines"
+    : >"$shared_lines"
+    for f in "$work"/shared_*; do [[ -f "$f" ]] && awk 'length($0) >= 16' "$f" >>"$shared_lines"; done
+    # The same content under another name (a hand-made seed) is not added again: libFuzzer
+    # names its files by their SHA-1.
+    declare -A known=()
+    for g in "$here/fuzz/corpus/$t"/*; do
+      [[ -f "$g" ]] && known[$(sha1sum <"$g" | cut -c1-40)]=1
+    done
+    for f in "$build/fuzz-merged/$t"/*; do
+      [[ -f "$f" ]] || continue
+      [[ -n "${known[$(basename "$f")]:-}" ]] && continue
+      (($(stat -c %s "$f") <= merge_max_bytes)) || continue
+      [[ -s "$shared_lines" ]] && grep -qxFf "$shared_lines" "$f" && continue
+      cp "$f" "$here/fuzz/corpus/$t/" && added=$((added + 1))
+    done
+    unset known
+    echo "  $t: merged $added new inputs into fuzz/corpus/$t" | tee -a "$summary"
   fi
 done
 exit $status

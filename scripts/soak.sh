@@ -15,7 +15,9 @@
 #               <dir>/soak-faults.csv.
 #   --leak      leak check: valgrind memcheck on the release build (1 run of 20 s simulated,
 #               with faults); with --asan also LeakSanitizer on an AddressSanitizer build in
-#               <dir>-asan (2 runs of 1 minute).
+#               <dir>-asan, or in --asan-dir DIR (e.g. build/sanitize of `cmake --preset
+#               sanitize`, whose asvp tool is used as built, without a rebuild), 2 runs of 1 minute;
+#               --no-valgrind skips memcheck (and the release build it needs).
 #
 # Exit status: 0 when every check passed.
 set -euo pipefail
@@ -24,6 +26,8 @@ build="$here/build/soak"
 hours=""
 mode=soak
 asan=0
+asan_dir=""
+valgrind=1
 extra=()
 while (($#)); do
   case "$1" in
@@ -32,8 +36,10 @@ while (($#)); do
     --faults) mode=faults; shift ;;
     --leak) mode=leak; shift ;;
     --asan) asan=1; shift ;;
+    --asan-dir) asan=1; asan_dir=$(realpath -m "$2"); shift 2 ;;
+    --no-valgrind) valgrind=0; shift ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     *) echo "soak.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -60,8 +66,10 @@ case "$mode" in
     ;;
   leak)
     status=0
-    configure "$build" -DCMAKE_BUILD_TYPE=Release
-    if command -v valgrind >/dev/null; then
+    if ((valgrind == 0)); then
+      echo "== valgrind memcheck skipped (--no-valgrind)"
+    elif command -v valgrind >/dev/null; then
+      configure "$build" -DCMAKE_BUILD_TYPE=Release
       echo "== valgrind memcheck: 1 run of 20 s simulated, with faults"
       valgrind --leak-check=full --show-leak-kinds=definite,indirect --errors-for-leak-kinds=definite,indirect \
         --error-exitcode=3 "$build/asvp" soak --hours 0.0055 --minutes 0.3333 --densities 1 \
@@ -72,9 +80,15 @@ case "$mode" in
       status=1
     fi
     if ((asan)); then
-      configure "$build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DASVP_SANITIZE=ON
-      echo "== LeakSanitizer: 2 runs of 1 minute"
-      ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 "$build-asan/asvp" soak --hours 0.0333 --minutes 1 \
+      asan_build=${asan_dir:-$build-asan}
+      if [[ -z "$asan_dir" ]]; then
+        configure "$asan_build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DASVP_SANITIZE=ON
+      elif [[ ! -x "$asan_build/asvp" ]]; then
+        echo "soak.sh: no asvp tool in --asan-dir $asan_build (build the asvp_cli target there)" >&2
+        exit 2
+      fi
+      echo "== LeakSanitizer: 2 runs of 1 minute ($asan_build/asvp)"
+      ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 "$asan_build/asvp" soak --hours 0.0333 --minutes 1 \
         --densities 1 --max-cycle-ms 1000 --rss-growth-mb 1000 --warmup-runs 1 "${extra[@]}" || status=1
     fi
     exit $status

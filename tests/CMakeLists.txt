@@ -16,7 +16,7 @@ function(asvp_add_test_suite name)
     ASVP_SHARED_DATA_DIR="${ASVP_SHARED_DATA_DIR}"
     ASVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ASVP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name})
 endfunction()
 
 file(GLOB CORE_TEST_SOURCES CONFIGURE_DEPENDS core/*.cpp)

@@ -39,3 +39,9 @@ if(TARGET asvp_sim)
   file(GLOB ROBUST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
   asvp_add_test_suite(asvp_robustness_tests SOURCES ${ROBUST_TEST_SOURCES} LIBS asvp_sim asvp_data)
 endif()
+
+# Planner defects found by fuzzing that are still open (wip_*.cpp): opt-in until fixed.
+if(TARGET asvp_sim AND ASVP_BUILD_WIP_TESTS)
+  file(GLOB ROBUST_WIP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wip_*.cpp)
+  asvp_add_test_suite(asvp_robustness_wip_tests SOURCES ${ROBUST_WIP_SOURCES} LIBS asvp_sim asvp_data)
+endif()
