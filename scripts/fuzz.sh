@@ -14,7 +14,7 @@
 #   --no-build   run the targets as built in the build directory (no rebuild)
 #   --merge      afterwards, minimise the working corpus (-merge=1) and add the new inputs of at
 #                most --merge-max-bytes (default 2048) to fuzz/corpus/<target>, except inputs
-#                sharing a line with a seed made from ../shared/data (never copied into the repo)
+#                containing a piece of a seed made from ../shared/data (never copied into the repo)
 #   --max-len N  largest generated input in bytes (default 4096)
 #
 # Needs Debian's clang and libclang-rt-14-dev (the libFuzzer runtime); llvm-symbolizer (package
@@ -145,12 +145,15 @@ for t in "${targets[@]}"; do
     mkdir -p "$build/fuzz-merged/$t"
     "$build/fuzz/asvp_fuzz_$t" -merge=1 -max_len="$max_len" "$build/fuzz-merged/$t" "$here/fuzz/corpus/$t" "$work" \
       >"$build/fuzz-merge-$t.log" 2>&1 || true
-    # Only small files, and nothing carrying recorded data: an input sharing a line of 16 or
-    # more characters with a seed made from ../shared/data stays in the build directory.
+    # Only small files, and nothing carrying recorded data: an input containing any 12-character
+    # piece of a data line of a seed made from ../shared/data (pieces every 6 characters, the
+    # first line, a header, left out) stays in the build directory.
     added=0
     shared_lines="$build/fuzz-merged/$t.shared-lines"
     : >"$shared_lines"
-    for f in "$work"/shared_*; do [[ -f "$f" ]] && awk 'length($0) >= 16' "$f" >>"$shared_lines"; done
+    for f in "$work"/shared_*; do
+      [[ -f "$f" ]] && awk 'NR > 1 { for (i = 1; i + 11 <= length($0); i += 6) print substr($0, i, 12) }' "$f" >>"$shared_lines"
+    done
     # The same content under another name (a hand-made seed) is not added again: libFuzzer
     # names its files by their SHA-1.
     declare -A known=()
@@ -161,7 +164,7 @@ for t in "${targets[@]}"; do
       [[ -f "$f" ]] || continue
       [[ -n "${known[$(basename "$f")]:-}" ]] && continue
       (($(stat -c %s "$f") <= merge_max_bytes)) || continue
-      [[ -s "$shared_lines" ]] && grep -qxFf "$shared_lines" "$f" && continue
+      [[ -s "$shared_lines" ]] && grep -qFf "$shared_lines" "$f" && continue
       cp "$f" "$here/fuzz/corpus/$t/" && added=$((added + 1))
     done
     unset known
