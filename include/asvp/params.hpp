@@ -72,9 +72,10 @@ struct PlannerParams {
   double emergency_decel = 6.0;
   double emergency_jerk = 10.0; ///< Jerk of the emergency stop's braking ramp [m/s^3].
   double curvature_max = 0.16; ///< Curvature limit checked in verification [1/m].
-  /// Curvature is only checked where the planned speed is at least this [m/s]: at standstill a
-  /// lateral creep has unbounded curvature that no controller would follow.
-  double curvature_check_min_speed = 1.0;
+  /// Curvature is only checked where the planned speed is at least this [m/s]: near standstill
+  /// a lateral correction of centimetres has a curvature far beyond the limit, and checking it
+  /// there froze the ego after an emergency stop (docs/pipeline.md, section 6).
+  double curvature_check_min_speed = 3.0;
 
   // --- safety targets
   double response_time = 1.0; ///< T_res: response time kept to the front agent [s].
