@@ -89,6 +89,19 @@ std::optional<ParamError> PlannerParams::validate() const {
     if (c.positive && !(c.value > 0.0)) return bad(c.name, c.value, "must be > 0");
     if (!c.positive && c.value < 0.0) return bad(c.name, c.value, "must be >= 0");
   }
+  // Kinematic limits far below any vehicle's: the emergency stop lasts speed / deceleration +
+  // acceleration / jerk, so a limit of 1e-300 made it last ~1e300 s with samples overflowing
+  // to inf (found by the planner fuzz target). 0.01 m/s^2 (m/s^3) keeps every stop finite.
+  constexpr double kMinKinematicLimit = 0.01;
+  const Check limits[] = {{"a_s_max", a_s_max, true},       {"j_s_max", j_s_max, true},
+                          {"a_d_max", a_d_max, true},       {"j_d_max", j_d_max, true},
+                          {"emergency_decel", emergency_decel, true},
+                          {"emergency_jerk", emergency_jerk, true}};
+  for (const auto& c : limits) {
+    if (c.value < kMinKinematicLimit) {
+      return bad(c.name, c.value, "must be >= " + describe_value(kMinKinematicLimit));
+    }
+  }
   if (!(v_min < v_max)) return bad("v_min", v_min, "must be below v_max");
   if (w_front + w_rear <= 0.0) return bad("w_front", w_front, "w_front + w_rear must be > 0");
   if (time_knots.size() < 2) {

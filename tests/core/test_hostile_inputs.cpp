@@ -640,6 +640,40 @@ TEST(HostileParams, OutOfRangeEnumValuesFallBackToTheDefaults) {
   EXPECT_EQ(r.status, Status::kSuccess) << r.message;
 }
 
+// Tiny positive kinematic limits: the emergency stop (returned with every non-success status)
+// lasts speed / deceleration + acceleration / jerk, ~1e300 s for a limit of 1e-300, and its
+// samples overflowed to inf (planner fuzz target, tests/fuzz_regression/crashes/planner).
+TEST(HostileParams, TinyKinematicLimitsAreRejectedByName) {
+  for (auto [name, field] : {std::pair{"a_s_max", &PlannerParams::a_s_max},
+                             std::pair{"j_s_max", &PlannerParams::j_s_max},
+                             std::pair{"a_d_max", &PlannerParams::a_d_max},
+                             std::pair{"j_d_max", &PlannerParams::j_d_max},
+                             std::pair{"emergency_decel", &PlannerParams::emergency_decel},
+                             std::pair{"emergency_jerk", &PlannerParams::emergency_jerk}}) {
+    PlannerParams p;
+    p.*field = 1e-300;
+    const auto err = p.validate();
+    ASSERT_TRUE(err.has_value()) << name << " = 1e-300 accepted";
+    EXPECT_EQ(err->field, name);
+    EXPECT_TRUE(contains(err->message, "must be >= 0.01")) << err->message;
+    p.*field = 0.01;  // the smallest accepted limit still gives a finite emergency stop
+    ASSERT_FALSE(p.validate().has_value()) << name;
+    PlanningInput in = straight_input(3, 1, 15.0);
+    in.ego.cartesian.accel = 0.5;
+    add_agent(in, 1, 1, 20.0, 5.0);
+    add_agent(in, 1, 0, 40.0, 5.0);  // repeated id: invalid_agent, the emergency stop returned
+    const PlanResult r = Planner(p).plan(in);
+    ASSERT_EQ(r.status, Status::kInvalidAgent) << name << ": " << r.message;
+    ASSERT_FALSE(r.trajectory.empty());
+    const double end = r.trajectory.duration();
+    ASSERT_TRUE(std::isfinite(end)) << name;
+    for (int k = 0; k <= 20; ++k) {
+      const TrajectoryPoint q = r.trajectory.at(end * k / 20.0);
+      EXPECT_TRUE(std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.s_dot)) << name;
+    }
+  }
+}
+
 // verification_dt has no lower bound: below ~4e-10 s the sample count of the curvature and
 // collision checks (an int computed from horizon / dt) overflows, the loops do not run and the
 // checks are silently skipped; already at 1e-5 s one cycle takes tens of seconds.
