@@ -22,6 +22,7 @@
 #include "asvp/data/commonroad.hpp"
 #include "asvp/data/highd.hpp"
 #include "asvp/data/i80_pairs.hpp"
+#include "asvp/data/methods.hpp"
 #include "asvp/data/ngsim.hpp"
 #include "asvp/eval/open_loop.hpp"
 #include "commands.hpp"
@@ -200,8 +201,9 @@ int run_command(const OpenLoopOptions& o) {
     return kExitBadInput;
   }
   for (const auto& m : o.methods) {
-    if (!eval::method_params(m)) {
-      std::fprintf(stderr, "asvp open-loop: unknown --method '%s'\n", m.c_str());
+    // A built-in name or a preset file (docs/baselines.md); the table labels it as given.
+    if (const auto method = data::find_method(m); !method) {
+      std::fprintf(stderr, "asvp open-loop: --method: %s\n", method.error().message.c_str());
       return kExitBadInput;
     }
   }
@@ -326,8 +328,8 @@ Runner register_open_loop(CLI::App& app) {
   sub->add_option("--cases", o->cases,
                   "Cases per maneuver drawn with --seed (default 100, all car-following pairs; -1 = every eligible case)");
   sub->add_option("--seed", o->seed, "Seed of the case draw")->capture_default_str();
-  sub->add_option("--method", o->methods, "Planner method(s)")
-      ->check(CLI::IsMember(eval::method_names()))
+  sub->add_option("--method", o->methods,
+                  "Planner method(s): built-in names (see `asvp methods`) or preset JSON files")
       ->expected(1, -1)
       ->capture_default_str();
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();

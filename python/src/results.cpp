@@ -429,7 +429,10 @@ void bind_result(py::module_& m) {
 
   py::class_<Planner>(m, "Planner", doc::Planner)
       .def(py::init<PlannerParams>(), py::arg("params") = PlannerParams(), doc::Planner__Planner)
-      .def("plan", &Planner::plan, py::arg("input"), doc::Planner__plan)
+      // The by-value overload: a Python caller gets a fresh result (plan(input, out) exists
+      // for C++ loops that keep one result across cycles).
+      .def("plan", static_cast<PlanResult (Planner::*)(const PlanningInput&)>(&Planner::plan),
+           py::arg("input"), doc::Planner__plan)
       .def_property_readonly("params", [](const Planner& p) { return p.params(); },
                              "A copy of the parameters the planner was built with.")
       .def("__repr__", [](const Planner&) { return std::string("Planner()"); });

@@ -80,7 +80,40 @@ def main():
             doc = json.load(f)
         if not isinstance(doc, dict) or not doc:
             fail("cases/%s is not a JSON object" % name)
-    print("ok: %d case(s), %d table rows" % (n_cases, len(rows)))
+
+    # A preset file next to a built-in name (docs/baselines.md): both rows, on the same cases.
+    preset_dir = a.out + "_preset"
+    shutil.rmtree(preset_dir, ignore_errors=True)
+    os.makedirs(preset_dir)
+    preset = os.path.join(preset_dir, "cautious.json")
+    with open(preset, "w") as f:
+        json.dump({"name": "cautious", "description": "longer response time",
+                   "params": {"response_time": 1.5}}, f)
+    cmd = [a.asvp, "open-loop", "--data", *paths, "--cases", "1", "--seed", "3", "--threads", "2",
+           "--no-case-json", "--method", "asvp", preset, "--out", os.path.join(preset_dir, "out")]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    if p.returncode != 0:
+        fail("with a preset file: exit status %d\nstderr:\n%s" % (p.returncode, p.stderr))
+    with open(os.path.join(preset_dir, "out", "table.csv"), newline="") as f:
+        preset_rows = list(csv.DictReader(f))
+    labels = {r["method"] for r in preset_rows}
+    if "asvp" not in labels or not any("cautious" in m for m in labels):
+        fail("with a preset file the table has the methods %s" % sorted(labels))
+    counts = {}
+    for r in preset_rows:
+        if r["method"] != "human":
+            counts.setdefault(r["method"], 0)
+            counts[r["method"]] += int(r["cases"])
+    if len(set(counts.values())) != 1:
+        fail("the methods ran on different case counts: %s" % counts)
+    broken = os.path.join(preset_dir, "broken.json")
+    with open(broken, "w") as f:
+        f.write("{\"name\": ")
+    p = subprocess.run([a.asvp, "open-loop", "--data", *paths, "--method", broken,
+                        "--out", os.path.join(preset_dir, "bad")], capture_output=True, text=True, timeout=60)
+    if p.returncode != 2 or "--method" not in p.stderr:
+        fail("a broken preset file: exit %d, stderr %r" % (p.returncode, p.stderr))
+    print("ok: %d case(s), %d table rows; preset file rows %s" % (n_cases, len(rows), sorted(labels)))
 
 
 if __name__ == "__main__":
