@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "asvp/frenet.hpp"
@@ -43,6 +44,9 @@ struct FrenetAgent {
   double lateral_time = 0.0; ///< How long the lateral motion lasts [s].
   double length = 5.0;  ///< [m]
   double width = 2.0;   ///< [m]
+  /// Heading relative to the reference line at t = 0, kept in prediction [rad]. A vehicle at an
+  /// angle (a crash, a lane change) reaches farther along s and d than length / 2, width / 2.
+  double heading = 0.0;
   std::array<bool, 3> in_lane{false, false, false}; ///< Occupies R / C / L (indexed by LaneTag).
   /// Time from which the agent occupies R / C / L when in_lane is set [s]: 0 for a lane it is
   /// in at t = 0, the predicted entry time for a lane it moves into.
@@ -50,6 +54,10 @@ struct FrenetAgent {
 
   /// Centre position at time t under constant-velocity prediction [m].
   [[nodiscard]] double s_at(double t) const { return s + speed * t; }
+  /// Half the extent of the footprint along s [m].
+  [[nodiscard]] double half_extent_s() const {
+    return 0.5 * (length * std::abs(std::cos(heading)) + width * std::abs(std::sin(heading)));
+  }
   /// Centre lateral offset at time t >= 0 [m].
   [[nodiscard]] double d_at(double t) const {
     return d_speed == 0.0 ? d : d + d_speed * std::clamp(t, 0.0, lateral_time);
@@ -61,6 +69,9 @@ struct Scene {
   FrenetState ego;                 ///< Ego centre state on the ego lane's reference line.
   double ego_length = 4.88;        ///< [m]
   double ego_width = 1.90;         ///< [m]
+  /// Ego heading relative to the reference line at t = 0 [rad]: the orientation of its
+  /// footprint where the plan is too slow for its velocity to give one (verification).
+  double ego_heading = 0.0;
   std::array<LaneBand, 3> lanes;   ///< R, C, L (indexed by LaneTag).
   std::vector<FrenetAgent> agents; ///< Agents in range, in input order.
 };

@@ -124,13 +124,13 @@ Corridor build_corridor(const VoxelSet& voxels, const VoxelSequence& sequence, c
     const double dt = seg.ut - seg.lt;
     if (seg.front_agent >= 0) {
       const FrenetAgent& f = scene.agents[seg.front_agent];
-      const double gap = 0.5 * (scene.ego_length + f.length) + params.safety_buffer;
+      const double gap = 0.5 * scene.ego_length + f.half_extent_s() + params.safety_buffer;
       const double gamma_f =
           front_target(f.s_at(seg.lt), gap, f.speed, v0, a_max, params.response_time);
       double alpha = gamma_f;
       if (seg.rear_agent >= 0) {
         const FrenetAgent& r = scene.agents[seg.rear_agent];
-        const double rear_gap = 0.5 * (scene.ego_length + r.length) + params.safety_buffer;
+        const double rear_gap = 0.5 * scene.ego_length + r.half_extent_s() + params.safety_buffer;
         const double gamma_r =
             rear_target(r.s_at(seg.ut), rear_gap, r.speed, v0, a_max, params.response_time, dt);
         if (gamma_r > gamma_f) {

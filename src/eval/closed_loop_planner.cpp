@@ -9,6 +9,7 @@
 #include "asvp/planner.hpp"
 #include "asvp/road.hpp"
 #include "episode_scene.hpp"
+#include "feedforward.hpp"
 
 namespace asvp::eval {
 
@@ -35,6 +36,9 @@ PlannerController::~PlannerController() = default;
 
 namespace {
 
+/// Below this ego speed the planner gets the body heading rather than the course [m/s].
+constexpr double kCourseMinSpeed = 0.5;
+
 LogBox box_of(LaneTag lane, int layer, double lt, double ut, const Interval& s, const Interval& d) {
   return LogBox{to_string(lane), layer, lt, ut, s.lo, s.hi, d.lo, d.hi};
 }
@@ -56,7 +60,12 @@ sim::EgoCommand PlannerController::plan(const sim::SimSnapshot& snapshot, CycleR
   input.road = *im.road;
   const sim::VehicleState& e = snapshot.ego.state;
   // The planner's state is the centre's motion: its heading is the course (heading + slip).
-  input.ego.cartesian = CartesianState{e.x, e.y, sim::course(e), e.speed, e.accel, e.curvature};
+  // Near standstill the course says nothing about the motion (there is hardly any) but the
+  // planner also places the ego's footprint along it: with the wheels turned by a creeping
+  // plan's curvature, the slip turned that footprint into a car the body was not touching
+  // (closed-loop seed 1032). There the body heading is given instead.
+  const double heading = e.speed < kCourseMinSpeed ? e.heading : sim::course(e);
+  input.ego.cartesian = CartesianState{e.x, e.y, heading, e.speed, e.accel, e.curvature};
   input.ego.lane = -1;
   input.agents.reserve(snapshot.agents.size());
   for (const sim::PerceivedVehicle& a : snapshot.agents) {
@@ -113,14 +122,9 @@ sim::EgoCommand PlannerController::plan(const sim::SimSnapshot& snapshot, CycleR
       command.placed.push_back(s);
     }
   }
-  const TrajectoryPoint ff = trajectory.at(std::min(im.feedforward_time, horizon));
-  if (ff.cartesian_valid) {
-    command.accel = ff.accel;
-    command.steering = std::atan(wheelbase * ff.curvature);
-  } else {
-    command.accel = ff.s_ddot;
-    command.steering = 0.0;
-  }
+  const detail::FeedForwardCommand ff = detail::feedforward_command(trajectory, im.feedforward_time, wheelbase);
+  command.accel = ff.accel;
+  command.steering = ff.steering;
   command.target_lane = result.target_lane;
 
   if (detail) {

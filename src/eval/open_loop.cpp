@@ -16,6 +16,7 @@
 #include "asvp/sim/kinematics.hpp"
 #include "asvp/sim/random.hpp"
 #include "episode_scene.hpp"
+#include "feedforward.hpp"
 #include "open_loop_geometry.hpp"
 
 namespace asvp::eval {
@@ -538,10 +539,10 @@ CaseResult run_case(const ReplayScene& rscene, const ReplayCase& replay, const s
         motion.trajectory = &result.trajectory;
       } else {
         motion.kind = Motion::Kind::kBicycle;
-        const TrajectoryPoint ff =
-            result.trajectory.at(std::min(config.feedforward_time, result.trajectory.duration()));
-        motion.accel = ff.cartesian_valid ? ff.accel : ff.s_ddot;
-        motion.steering = ff.cartesian_valid ? std::atan(params.wheelbase * ff.curvature) : 0.0;
+        const detail::FeedForwardCommand ff =
+            detail::feedforward_command(result.trajectory, config.feedforward_time, params.wheelbase);
+        motion.accel = ff.accel;
+        motion.steering = ff.steering;
       }
       CartesianState last = cur;
       for (int m = 0; m < per_cycle; ++m) {

@@ -232,6 +232,11 @@ void build_scene_into(const PlanningInput& input, const PlannerParams& params, S
   out.ego_valid = true;
 
   scene.ego = ego_frenet;
+  scene.ego_heading =
+      ego.frenet ? ((std::abs(ego_frenet.s_dot) + std::abs(ego_frenet.d_dot) > 1e-9)
+                        ? std::atan2(ego_frenet.d_dot, ego_frenet.s_dot)
+                        : 0.0)
+                 : wrap_angle(ego.cartesian.heading - reference->at(ego_frenet.s).heading);
   scene.ego_length = params.ego_length;
   scene.ego_width = params.ego_width;
 
@@ -319,6 +324,7 @@ void build_scene_into(const PlanningInput& input, const PlannerParams& params, S
     f.speed = a.speed * std::cos(rel) / one_minus_kd;
     f.length = a.length;
     f.width = a.width;
+    f.heading = rel;
     const double half = lateral_half_extent(a.length, a.width, rel);
     predict_lateral_motion(a.speed * std::sin(rel), scene.lanes, params, f);
     const Interval extent{f.d - half, f.d + half};

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "asvp/geometry.hpp"
@@ -62,6 +63,36 @@ void agents_near(const Trajectory& trajectory, const Scene& scene, double end, s
   }
 }
 
+/// Below this planned speed the direction of the velocity says nothing about the footprint's
+/// orientation [m/s]: a plan creeping at centimetres per second with d_dot ~ 0 has a velocity
+/// heading ~ 0, while the vehicle stands at whatever angle it stopped (closed-loop seed 1032:
+/// 0.04 rad, 9 cm behind a stopped car at -0.06 rad, crept into it).
+constexpr double kSlowSpeed = 0.5;
+
+/// The ego footprint at one instant: along the planned velocity and, when slow, also at the
+/// heading it had at t = 0 (a slow vehicle cannot have turned much); a hit of either counts.
+struct EgoFootprint {
+  OrientedBox moving{};
+  OrientedBox held{};
+  bool slow = false;
+
+  EgoFootprint(double s, double d, double s_dot, double d_dot, const Scene& scene) {
+    const bool at_rest = std::abs(s_dot) + std::abs(d_dot) <= 1e-9;
+    const double heading = at_rest ? scene.ego_heading : std::atan2(d_dot, s_dot);
+    moving = OrientedBox{s, d, heading, scene.ego_length, scene.ego_width};
+    slow = !at_rest && s_dot * s_dot + d_dot * d_dot < kSlowSpeed * kSlowSpeed;
+    if (slow) held = OrientedBox{s, d, scene.ego_heading, scene.ego_length, scene.ego_width};
+  }
+  [[nodiscard]] bool hits(const OrientedBox& box) const {
+    return overlaps(moving, box) || (slow && overlaps(held, box));
+  }
+};
+
+/// An agent's footprint at time t: constant-velocity position, heading kept from t = 0.
+OrientedBox agent_box(const FrenetAgent& o, double t) {
+  return OrientedBox{o.s_at(t), o.d_at(t), o.heading, o.length, o.width};
+}
+
 }  // namespace
 
 double first_collision_time(const Trajectory& trajectory, const Scene& scene, double dt,
@@ -77,13 +108,9 @@ double first_collision_time(const Trajectory& trajectory, const Scene& scene, do
   for (int i = 0; i <= steps; ++i) {
     const double t = std::min(end, i * dt);
     const FrenetState f = trajectory.frenet_at(t);
-    const double heading =
-        (std::abs(f.s_dot) + std::abs(f.d_dot) > 1e-9) ? std::atan2(f.d_dot, f.s_dot) : 0.0;
-    const OrientedBox ego{f.s, f.d, heading, scene.ego_length, scene.ego_width};
+    const EgoFootprint ego(f.s, f.d, f.s_dot, f.d_dot, scene);
     for (int a : near) {
-      const FrenetAgent& o = scene.agents[a];
-      const OrientedBox box{o.s_at(t), o.d_at(t), 0.0, o.length, o.width};
-      if (overlaps(ego, box)) {
+      if (ego.hits(agent_box(scene.agents[a], t))) {
         if (agent != nullptr) *agent = a;
         return t;
       }
@@ -227,24 +254,15 @@ double first_collision_time_fast(const Trajectory& trajectory, const Scene& scen
     const double t = std::min(end, i * dt);
     const double fs = ws.s.evaluate(t, 0);
     const double fd = ws.d.evaluate(t, 0);
-    bool have_box = false;
-    OrientedBox ego{};
+    std::optional<EgoFootprint> ego;
     for (int a : near) {
       const FrenetAgent& o = scene.agents[a];
       const double cs = o.s_at(t);
       const double cd = o.d_at(t);
       const double reach = ego_radius + 0.5 * std::hypot(o.length, o.width) + kCircleMargin;
       if (std::abs(cs - fs) > reach || std::abs(cd - fd) > reach) continue;
-      if (!have_box) {
-        const double s_dot = ws.s.evaluate(t, 1);
-        const double d_dot = ws.d.evaluate(t, 1);
-        const double heading =
-            (std::abs(s_dot) + std::abs(d_dot) > 1e-9) ? std::atan2(d_dot, s_dot) : 0.0;
-        ego = OrientedBox{fs, fd, heading, scene.ego_length, scene.ego_width};
-        have_box = true;
-      }
-      const OrientedBox box{cs, cd, 0.0, o.length, o.width};
-      if (overlaps(ego, box)) {
+      if (!ego) ego.emplace(fs, fd, ws.s.evaluate(t, 1), ws.d.evaluate(t, 1), scene);
+      if (ego->hits(OrientedBox{cs, cd, o.heading, o.length, o.width})) {
         if (agent != nullptr) *agent = a;
         return t;
       }

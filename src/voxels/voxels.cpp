@@ -20,10 +20,11 @@ const char* to_string(LaneTag lane) {
 Occupancy agent_occupancy(const FrenetAgent& agent, int agent_index, double lt, double ut,
                           double ego_length, double buffer) {
   // The agent's centre moves from s_at(lt) to s_at(ut); the ego centre overlaps it when closer
-  // than half of both lengths. min/max keep this right for agents moving backwards too.
+  // than half of both extents along s (the agent's at its heading). min/max keep this right
+  // for agents moving backwards too.
   const double a = agent.s_at(lt);
   const double b = agent.s_at(ut);
-  const double reach = 0.5 * (ego_length + agent.length) + buffer;
+  const double reach = 0.5 * ego_length + agent.half_extent_s() + buffer;
   return {agent_index, {std::min(a, b) - reach, std::max(a, b) + reach}};
 }
 
