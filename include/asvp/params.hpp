@@ -71,6 +71,15 @@ struct PlannerParams {
   /// 6 m/s^2 would not have. Set it to a_s_max for a fallback within the planning limits.
   double emergency_decel = 6.0;
   double emergency_jerk = 10.0; ///< Jerk of the emergency stop's braking ramp [m/s^3].
+  /// When no behaviour succeeds within a_s_max / j_s_max, or the chosen lane keeping is
+  /// shorter than the horizon (every comfortable motion runs into an occupied range after the
+  /// plan's end), plan lane keeping once more with harder braking: a_s_max / j_s_max raised in
+  /// three equal steps to emergency_decel / emergency_jerk for the voxels and the QP
+  /// (acceleration still capped at a_s_max, the corridor's targets from the comfort limits),
+  /// the first step planning the whole horizon taken, else the furthest-reaching one if it
+  /// beats the comfort plan; only then the emergency stop, which ignores the corridor.
+  /// PlanResult::braking_reserve flags such cycles. false = the paper (no such pass).
+  bool braking_reserve = true;
   double curvature_max = 0.16; ///< Curvature limit checked in verification [1/m].
   /// Curvature is only checked where the planned speed is at least this [m/s]: near standstill
   /// a lateral correction of centimetres has a curvature far beyond the limit, and checking it

@@ -85,6 +85,11 @@ struct PlanResult {
   Status status = Status::kInternalError; ///< See Status.
   std::string message;          ///< Human-readable detail; names the field for invalid input.
   bool fallback = false;        ///< True when `trajectory` is the emergency trajectory.
+  /// True when the trajectory was planned by the braking-reserve pass
+  /// (PlannerParams::braking_reserve): a verified lane keeping that may brake beyond a_s_max,
+  /// down to emergency_decel. `status` is then kSuccess and `message` says why the normal
+  /// pass failed; voxels and graph are those of the reserve pass.
+  bool braking_reserve = false;
   Behavior behavior = Behavior::kKeep; ///< The chosen behaviour (kKeep for the emergency one).
   /// Lane index (in Road::lanes) the trajectory ends in; -1 without trajectory.
   int target_lane = -1;

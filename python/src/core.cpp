@@ -282,6 +282,7 @@ void bind_params(py::module_& m) {
       .ASVP_RW(PlannerParams, j_d_max)
       .ASVP_RW(PlannerParams, emergency_decel)
       .ASVP_RW(PlannerParams, emergency_jerk)
+      .ASVP_RW(PlannerParams, braking_reserve)
       .ASVP_RW(PlannerParams, curvature_max)
       .ASVP_RW(PlannerParams, curvature_check_min_speed)
       .ASVP_RW(PlannerParams, response_time)

@@ -401,6 +401,7 @@ void bind_result(py::module_& m) {
       .ASVP_RO(PlanResult, status)
       .ASVP_RO(PlanResult, message)
       .ASVP_RO(PlanResult, fallback)
+      .ASVP_RO(PlanResult, braking_reserve)
       .ASVP_RO(PlanResult, behavior)
       .ASVP_RO(PlanResult, target_lane)
       .ASVP_RO(PlanResult, trajectory)

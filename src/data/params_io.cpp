@@ -76,6 +76,7 @@ const std::vector<Field>& fields() {
       {"j_d_max", &PlannerParams::j_d_max},
       {"emergency_decel", &PlannerParams::emergency_decel},
       {"emergency_jerk", &PlannerParams::emergency_jerk},
+      {"braking_reserve", &PlannerParams::braking_reserve},
       {"curvature_max", &PlannerParams::curvature_max},
       {"curvature_check_min_speed", &PlannerParams::curvature_check_min_speed},
       {"response_time", &PlannerParams::response_time},

@@ -113,6 +113,7 @@ Json build(const PlanResult& r, const ResultJsonOptions& o) {
   j["status_code"] = static_cast<int>(r.status);
   j["behavior"] = to_string(r.behavior);
   j["fallback"] = r.fallback;
+  j["braking_reserve"] = r.braking_reserve;
   j["message"] = r.message;
   j["target_lane"] = r.target_lane;
   j["duration"] = r.has_trajectory() ? num(r.trajectory.duration()) : Json(0.0);

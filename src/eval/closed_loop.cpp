@@ -433,6 +433,7 @@ RunOutput run_closed_loop(const ClosedLoopConfig& config, sim::Simulator& sim,
       ++m.cycles;
       if (rec.status != 0) ++m.planning_failures;
       if (rec.fallback) ++m.fallbacks;
+      if (rec.braking_reserve) ++m.braking_reserve_cycles;
       ++m.statuses[rec.status_name];
       out.cycle_times_us.push_back(rec.total_us);
       out.cycle_cpu_us.push_back(rec.cpu_us);

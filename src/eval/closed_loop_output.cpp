@@ -73,6 +73,7 @@ Json definitions_json() {
   return Json{
       {"planning_failures", "cycles whose status is not success (fallback cycles included)"},
       {"fallbacks", "cycles that returned the emergency trajectory"},
+      {"braking_reserve_cycles", "successful cycles planned by the braking-reserve pass (braking beyond a_s_max, down to emergency_decel)"},
       {"front_vehicle",
        "nearest vehicle ahead whose footprint overlaps the ego's laterally; gap bumper to bumper"},
       {"following", "front vehicle with gap / max(v_ego, 1 m/s) below follow_headway"},
@@ -110,6 +111,7 @@ Json run_json(const RunOutput& run, bool with_timings) {
   j["cycles"] = m.cycles;
   j["planning_failures"] = m.planning_failures;
   j["fallbacks"] = m.fallbacks;
+  j["braking_reserve_cycles"] = m.braking_reserve_cycles;
   j["statuses"] = m.statuses;
   j["distance"] = m.distance;
   j["mean_speed"] = m.mean_speed;
@@ -141,7 +143,8 @@ Json run_json(const RunOutput& run, bool with_timings) {
 
 Json aggregate_json(const std::vector<RunOutput>& runs, bool with_timings) {
   Json j;
-  int collisions = 0, runs_with_collision = 0, other = 0, cycles = 0, failures = 0, fallbacks = 0;
+  int collisions = 0, runs_with_collision = 0, other = 0, cycles = 0, failures = 0, fallbacks = 0,
+      braking_reserve = 0;
   int lane_changes = 0, starts = 0, aborted = 0, flips = 0, completed = 0;
   double seconds = 0.0, distance = 0.0, following = 0.0, risk_weighted = 0.0;
   double min_rt = std::numeric_limits<double>::infinity();
@@ -164,6 +167,7 @@ Json aggregate_json(const std::vector<RunOutput>& runs, bool with_timings) {
     cycles += m.cycles;
     failures += m.planning_failures;
     fallbacks += m.fallbacks;
+    braking_reserve += m.braking_reserve_cycles;
     lane_changes += m.lane_changes;
     starts += m.lane_change_starts;
     aborted += m.aborted_lane_changes;
@@ -207,6 +211,7 @@ Json aggregate_json(const std::vector<RunOutput>& runs, bool with_timings) {
   j["cycles"] = cycles;
   j["planning_failures"] = failures;
   j["fallbacks"] = fallbacks;
+  j["braking_reserve_cycles"] = braking_reserve;
   j["statuses"] = statuses;
   j["distance"] = distance;
   j["mean_speed"] = mean_speed_sum / n;

@@ -86,6 +86,7 @@ sim::EgoCommand PlannerController::plan(const sim::SimSnapshot& snapshot, CycleR
   record.status = static_cast<int>(result.status);
   record.status_name = to_string(result.status);
   record.fallback = result.fallback;
+  record.braking_reserve = result.braking_reserve;
   record.behavior = to_string(result.behavior);
   record.target_lane = result.target_lane;
   const LaneBand& current = result.scene.lanes[static_cast<std::size_t>(LaneTag::kCurrent)];

@@ -520,6 +520,7 @@ CaseResult run_case(const ReplayScene& rscene, const ReplayCase& replay, const s
       ++R.statuses[log.status_name];
       if (!result.ok()) ++R.failed_cycles;
       if (result.fallback) ++R.fallback_cycles;
+      if (result.braking_reserve) ++R.braking_reserve_cycles;
       if (!result.has_trajectory()) ++R.no_trajectory_cycles;
       if (config.keep_detail) R.cycle_log.push_back(log);
 

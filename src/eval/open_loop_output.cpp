@@ -178,6 +178,7 @@ std::vector<GroupSummary> summarize(const std::vector<CaseResult>& results) {
         g.planning_failures += r.planning_failure ? 1 : 0;
         g.missed_target += (!r.failure && !r.reached_target) ? 1 : 0;
         g.success_fallback_tolerant += (!r.collided && r.reached_target) ? 1 : 0;
+        g.braking_reserve_cases += r.braking_reserve_cycles > 0 ? 1 : 0;
         pool.add(r.planner);
         jerk_n += std::max(0, r.planner.comfort_samples - 1);
         for (double us : r.plan_us) ms.push_back(us / 1000.0);
@@ -277,8 +278,8 @@ std::string table_markdown(const std::vector<GroupSummary>& rows) {
          std::to_string(lc0 ? lc0->cases : 0) + " lane change (" + std::to_string(lc0 ? lc0->full_window_cases : 0) +
          " with the full window); the other cases use the scene's whole length.\n\n";
   out += "| Method | Maneuver | cases | collisions | planning failures | missed target | success (fallbacks tolerated) | "
-         "accel RMS / max (m/s^2) | jerk RMS / max (m/s^3) |\n";
-  out += "|---|---|---|---|---|---|---|---|---|\n";
+         "cases with braking reserve | accel RMS / max (m/s^2) | jerk RMS / max (m/s^3) |\n";
+  out += "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& g : rows) {
     const bool human = g.method == "human";
     out += "| " + std::string(human ? "Human" : g.method) + " | " + to_string(g.maneuver) + " | " + std::to_string(g.cases) +
@@ -286,6 +287,7 @@ std::string table_markdown(const std::vector<GroupSummary>& rows) {
            (human ? std::string("-") : std::to_string(g.planning_failures)) + " | " +
            (human ? std::string("-") : std::to_string(g.missed_target)) + " | " +
            (human ? std::string("-") : pct(g.cases ? static_cast<double>(g.success_fallback_tolerant) / g.cases : 0.0)) +
+           " | " + (human ? std::string("-") : std::to_string(g.braking_reserve_cases)) +
            " | " + fmt("%.2f", g.accel.rms) + " / " + fmt("%.2f", g.accel.max_abs) + " | " + fmt("%.2f", g.jerk.rms) +
            " / " + fmt("%.2f", g.jerk.max_abs) + " |\n";
   }
@@ -388,6 +390,7 @@ std::string case_json(const CaseResult& r, const ReplayScene& scene, const OpenL
     o["cycles"] = r.cycles;
     o["failed_cycles"] = r.failed_cycles;
     o["fallback_cycles"] = r.fallback_cycles;
+    o["braking_reserve_cycles"] = r.braking_reserve_cycles;
     o["no_trajectory_cycles"] = r.no_trajectory_cycles;
     o["lane_changes"] = r.lane_changes;
     o["human_overlaps"] = r.human_collisions;

@@ -373,6 +373,7 @@ struct CandidateWorkspace {
   Corridor local;                        // the same with s relative to the ego
   std::vector<double> knots;             // of the current length
   std::vector<SegmentLimits> s_limits, d_limits;
+  std::vector<SegmentLimits> comfort_limits;  // braking-reserve pass: the comfort s limits
   detail::AxisQpBuilder qp;              // the axis QPs (constant matrices kept)
   detail::VerificationWorkspace verification;
   std::vector<double> s_points, d_points;
@@ -389,6 +390,9 @@ struct Planner::Workspace {
   CandidateWorkspace candidate;
   SceneBuild built;           // build_scene_into()'s status and reference (scene: the result's)
   detail::SceneCache scene_cache;
+  // The braking-reserve levels: the params with a_s_max / j_s_max stepped up to
+  // emergency_decel / emergency_jerk (empty when the reserve is no harder than a_s_max).
+  std::vector<PlannerParams> reserve_levels;
 };
 
 Planner::Planner(PlannerParams params) : params_(std::move(params)), workspace_(new Workspace) {
@@ -396,6 +400,18 @@ Planner::Planner(PlannerParams params) : params_(std::move(params)), workspace_(
   if (!workspace_->param_error) {
     workspace_->solver = make_qp_solver(params_.qp_backend);
     workspace_->knots = params_.effective_knots();
+    // Three steps of equal size from the comfort limits to the emergency stop's (3.33, 4.67,
+    // 6 m/s^2 and 4.67, 7.33, 10 m/s^3 with the defaults).
+    constexpr int kReserveLevels = 3;
+    if (params_.emergency_decel > params_.a_s_max) {
+      for (int k = 1; k <= kReserveLevels; ++k) {
+        const double share = static_cast<double>(k) / kReserveLevels;
+        PlannerParams level = params_;
+        level.a_s_max = params_.a_s_max + share * (params_.emergency_decel - params_.a_s_max);
+        level.j_s_max = params_.j_s_max + share * std::max(0.0, params_.emergency_jerk - params_.j_s_max);
+        workspace_->reserve_levels.push_back(std::move(level));
+      }
+    }
   }
 }
 
@@ -420,13 +436,17 @@ std::optional<Behavior> desired_behavior(const Road& road, int ego_lane, int des
 }
 
 // Solves one candidate with tail removal. Returns true on success.
+// `comfort`: set for the braking-reserve pass (params are then the reserve's): the s
+// acceleration stays capped from above at the comfort limits, only braking uses the reserve.
 bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene,
                      const std::shared_ptr<const ReferenceLine>& reference,
                      const PlannerParams& params, QpSolver& solver, StageTimings& timing,
-                     CandidateWorkspace& ws) {
+                     CandidateWorkspace& ws, const PlannerParams* comfort = nullptr) {
   const VoxelSequence& seq = *cand.sequence;
   auto t_build = Clock::now();
-  ws.full = build_corridor(voxels, seq, scene, params);
+  // The reserve only lends braking: the corridor's targets (front / rear distances kept,
+  // expected speeds) stay those of the comfort limits, or the ego would follow closer.
+  ws.full = build_corridor(voxels, seq, scene, comfort != nullptr ? *comfort : params);
   timing.qp_build_us += micros_since(t_build);
   const Corridor& full = ws.full;
   const int full_len = static_cast<int>(full.segments.size());
@@ -448,6 +468,12 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
     for (const CorridorSegment& seg : corridor.segments) knots.push_back(seg.lt);
     knots.push_back(corridor.segments.back().ut);  // corridor_knots(corridor)
     detail::axis_limits_into(Axis::kS, knots, s0.velocity, s0.accel, params, ws.s_limits);
+    if (comfort != nullptr) {
+      detail::axis_limits_into(Axis::kS, knots, s0.velocity, s0.accel, *comfort, ws.comfort_limits);
+      for (std::size_t i = 0; i < ws.s_limits.size(); ++i) {
+        ws.s_limits[i].acceleration.hi = ws.comfort_limits[i].acceleration.hi;
+      }
+    }
     detail::axis_limits_into(Axis::kD, knots, d0.velocity, d0.accel, params, ws.d_limits);
     const auto& s_limits = ws.s_limits;
     const auto& d_limits = ws.d_limits;
@@ -573,6 +599,7 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
   result.status = Status::kInternalError;
   result.message.clear();
   result.fallback = false;
+  result.braking_reserve = false;
   result.behavior = Behavior::kKeep;
   result.target_lane = -1;
   result.timing = StageTimings{};
@@ -695,12 +722,88 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
         if (chosen < 0 || cand.selection_cost < result.candidates[chosen].selection_cost) chosen = b;
       }
     }
+    std::string why;
     if (chosen < 0) {
-      std::string why;
       for (const Candidate& cand : result.candidates) {
         why += std::string(why.empty() ? "" : "; ") + to_string(cand.behavior) + ": " +
                to_string(cand.failure) + (cand.reason.empty() ? "" : " (" + cand.reason + ")");
       }
+    }
+    // --- the braking reserve: lane keeping once more with harder braking, in voxels,
+    // corridor and QP. It runs when nothing succeeded (instead of going straight to the
+    // emergency stop, which ignores the corridor) and when the chosen lane keeping is shorter than the
+    // horizon: a layer without a reachable voxel means that every motion within the comfort
+    // limits runs into an occupied range after the plan's end (a "success" over 0.9 s at
+    // 15 m/s, 25 m behind a stopped car). The braking limit steps up from a_s_max to
+    // emergency_decel (workspace_->reserve_levels); the first level that plans the whole
+    // horizon is taken, else the one reaching furthest if it beats the comfort plan, so the
+    // ego brakes no harder than the situation needs. The result then carries that level's
+    // voxels and graph.
+    // A lane change cut short is not overridden: braking in lane instead would abort it
+    // (US-101 v555: right, keep with the reserve, right again).
+    const int comfort_layers = chosen >= 0 ? result.candidates[chosen].layers_used : 0;
+    const bool keep_or_nothing = chosen < 0 || result.candidates[chosen].behavior == Behavior::kKeep;
+    if (keep_or_nothing && comfort_layers < full_layers && params.braking_reserve &&
+        !workspace_->reserve_levels.empty()) {
+      const auto keep = static_cast<std::size_t>(Behavior::kKeep);
+      Candidate best;
+      VoxelSet best_voxels;
+      VoxelGraph best_graph;
+      int best_layers = comfort_layers;
+      std::string last_failure;
+      for (const PlannerParams& level : workspace_->reserve_levels) {
+        t = Clock::now();
+        VoxelSet level_voxels = generate_voxels(scene, workspace_->knots, level);
+        VoxelGraph level_graph = build_voxel_graph(level_voxels, scene, level);
+        const auto level_sequences = search_sequences(level_voxels, level_graph);
+        result.timing.voxels_us += micros_since(t);
+        if (!level_sequences[keep] ||
+            static_cast<int>(level_sequences[keep]->voxels.size()) <= best_layers) {
+          continue;
+        }
+        Candidate trial;
+        reset_candidate(trial, Behavior::kKeep);
+        trial.sequence = level_sequences[keep];
+        const bool ok = solve_candidate(trial, level_voxels, scene, reference, level,
+                                        *workspace_->solver, result.timing, workspace_->candidate,
+                                        &params);
+        result.qps_solved += trial.qps_solved;
+        if (ok && trial.layers_used > best_layers) {
+          best_layers = trial.layers_used;
+          best = std::move(trial);
+          best_voxels = std::move(level_voxels);
+          best_graph = std::move(level_graph);
+          if (best_layers == full_layers) break;
+        } else if (!ok) {
+          last_failure = to_string(trial.failure);
+          if (!trial.reason.empty()) last_failure += " (" + trial.reason + ")";
+        }
+      }
+      if (best_layers > comfort_layers) {
+        if (chosen >= 0) {
+          why = to_string(result.candidates[chosen].behavior);
+          why += " reaches ";
+          append_int(why, comfort_layers);
+          why += " of ";
+          append_int(why, full_layers);
+          why += " layers within the comfort limits";
+        }
+        Candidate& cand = result.candidates[keep];
+        cand = std::move(best);
+        cand.selection_cost = cand.sequence_cost;
+        for (int b = 0; b < 3; ++b) {
+          if (b != static_cast<int>(keep)) result.candidates[b].sequence.reset();
+        }
+        result.voxels = std::move(best_voxels);
+        result.graph = std::move(best_graph);
+        chosen = static_cast<int>(keep);
+        result.braking_reserve = true;
+      } else if (chosen < 0 && !last_failure.empty()) {
+        // The candidates stay the normal pass's (their sequences index its voxels).
+        why += "; braking reserve: keep: " + last_failure;
+      }
+    }
+    if (chosen < 0) {
       emergency(any_sequence ? Status::kAllCandidatesFailed : Status::kNoCorridor, why);
     } else {
       Candidate& cand = result.candidates[chosen];
@@ -715,6 +818,11 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
       result.message.append(" of ");
       append_int(result.message, full_layers);
       result.message.append(" layers");
+      if (result.braking_reserve) {
+        result.message.append(" with the braking reserve (");
+        result.message.append(why);
+        result.message.append(")");
+      }
     }
   } catch (const std::exception& e) {
     emergency_after_exception(e.what());

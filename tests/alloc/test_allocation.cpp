@@ -141,7 +141,8 @@ TEST(Allocation, FastStagesDoNotAllocateOnceWarm) {
   for (int pass = 0; pass < 2; ++pass) {
     for (const PlanningInput& in : inputs) {
       const PlanResult r = planner.plan(in);
-      if (!r.ok()) continue;
+      // Braking-reserve plans are planned with other limits than `params`' (not re-verified here).
+      if (!r.ok() || r.braking_reserve) continue;
       const Candidate& cand = r.candidates[static_cast<int>(r.behavior)];
       const std::vector<double> knots = corridor_knots(cand.corridor);
       const Scene& scene = r.scene;
@@ -178,7 +179,11 @@ TEST(Allocation, FastStagesDoNotAllocateOnceWarm) {
 // Everything else (scene, reference lines, result, strings of the success path, solver and
 // verification workspaces) reuses its storage.
 TEST(Allocation, SteadyStateCycleAllocatesOnlyInTheStagesThatReturnByValue) {
-  const PlannerParams params;
+  // The braking-reserve pass (only in cycles whose comfort plan is cut short or fails; in this
+  // corpus of unrelated dense snapshots about half of them) still builds its voxels by value,
+  // and is off here (docs/performance.md, "Allocations").
+  PlannerParams params;
+  params.braking_reserve = false;
   Planner planner(params);
   const auto inputs = corpus();
   PlanResult out;

@@ -22,6 +22,9 @@ TOL = 1e-6
 # Default PlannerParams limits (include/asvp/params.hpp): |s_ddot|, |s_jerk|, s_dot range,
 # |d_dot|, |d_ddot|, |d_jerk|.
 LIMITS = {"s_ddot": 2.0, "s_jerk": 2.0, "d_dot": 2.0, "d_ddot": 2.0, "d_jerk": 2.0}
+# With "braking_reserve": true the plan may brake (s_ddot down to -emergency_decel) at up to
+# emergency_jerk; acceleration stays within the comfort limit.
+EMERGENCY_DECEL, EMERGENCY_JERK = 6.0, 10.0
 V_MIN, V_MAX = 0.0, 20.0
 
 TOP_KEYS = ["status", "status_code", "behavior", "fallback", "message", "target_lane", "timing_us",
@@ -110,9 +113,18 @@ def check_result(r, input_path):
         if not (0 < step <= 0.1 + 1e-9):
             fail("sample step %r between t = %r and %r" % (step, a["t"], b["t"]))
             break
+    if not isinstance(r.get("braking_reserve"), bool):
+        fail("braking_reserve is missing or not a boolean")
     if not r["fallback"]:
+        reserve = r.get("braking_reserve") is True
         for p in samples:
             for k, lim in LIMITS.items():
+                if reserve and k == "s_ddot":
+                    if p[k] > lim + TOL or p[k] < -EMERGENCY_DECEL - TOL:
+                        fail("t = %.2f: s_ddot = %.6f outside [%g, %g]" % (p["t"], p[k], -EMERGENCY_DECEL, lim))
+                    continue
+                if reserve and k == "s_jerk":
+                    lim = EMERGENCY_JERK
                 if abs(p[k]) > lim + TOL:
                     fail("t = %.2f: |%s| = %.6f > %g" % (p["t"], k, abs(p[k]), lim))
             if p["s_dot"] < V_MIN - TOL or p["s_dot"] > V_MAX + TOL:

@@ -127,12 +127,14 @@ struct ReferenceCandidate {
 
 // The planner's solve_candidate() as it was before the fast path (src/planner/planner.cpp at
 // the introduction of the fast path), on the public stage functions.
+// `comfort`: the braking-reserve pass (params = a reserve level): acceleration capped from
+// above at the comfort limits.
 ReferenceCandidate reference_candidate(const VoxelSequence& seq, const VoxelSet& voxels,
                                        const SceneBuild& built, const PlannerParams& params,
-                                       QpSolver& solver) {
+                                       QpSolver& solver, const PlannerParams* comfort = nullptr) {
   ReferenceCandidate cand;
   const Scene& scene = built.scene;
-  const Corridor full = build_corridor(voxels, seq, scene, params);
+  const Corridor full = build_corridor(voxels, seq, scene, comfort != nullptr ? *comfort : params);
   const int full_len = static_cast<int>(full.segments.size());
   const int keep_switch = seq.switch_layer >= 0 ? seq.switch_layer + 2 : 1;
   const int min_len = std::min(full_len, std::max(params.min_layers, keep_switch));
@@ -144,7 +146,11 @@ ReferenceCandidate reference_candidate(const VoxelSequence& seq, const VoxelSet&
     Corridor corridor = full;
     corridor.segments.resize(len);
     const std::vector<double> knots = corridor_knots(corridor);
-    const auto s_limits = axis_limits(Axis::kS, knots, s0.velocity, s0.accel, params);
+    auto s_limits = axis_limits(Axis::kS, knots, s0.velocity, s0.accel, params);
+    if (comfort != nullptr) {
+      const auto capped = axis_limits(Axis::kS, knots, s0.velocity, s0.accel, *comfort);
+      for (std::size_t k = 0; k < s_limits.size(); ++k) s_limits[k].acceleration.hi = capped[k].acceleration.hi;
+    }
     const auto d_limits = axis_limits(Axis::kD, knots, d0.velocity, d0.accel, params);
     Corridor local = corridor;
     for (CorridorSegment& seg : local.segments) {
@@ -191,7 +197,7 @@ ReferenceCandidate reference_candidate(const VoxelSequence& seq, const VoxelSet&
 
 TEST(FastPath, PlanningCyclesAreBitIdenticalToTheReferenceCycle) {
   const auto inputs = corpus();
-  int compared = 0, successes = 0;
+  int compared = 0, successes = 0, reserve_cycles = 0;
   for (const auto& [name, params] : variants()) {
     Planner planner(params);
     // The reference solves every QP from scratch (no structure reuse, see qp/active_set.hpp);
@@ -209,6 +215,34 @@ TEST(FastPath, PlanningCyclesAreBitIdenticalToTheReferenceCycle) {
       const VoxelSet voxels = generate_voxels(built.scene, knots, params);
       const VoxelGraph graph = build_voxel_graph(voxels, built.scene, params);
       const auto sequences = search_sequences(voxels, graph);
+      if (fast.braking_reserve) {
+        // The keep candidate is the reserve pass's: the first level (of three equal steps to
+        // emergency_decel / emergency_jerk) planning the whole horizon, else the furthest.
+        ++reserve_cycles;
+        const int full = static_cast<int>(knots.size()) - 1;
+        ReferenceCandidate best;
+        int best_layers = -1;
+        for (int k = 1; k <= 3 && best_layers < full; ++k) {
+          PlannerParams level = params;
+          level.a_s_max = params.a_s_max + k / 3.0 * (params.emergency_decel - params.a_s_max);
+          level.j_s_max = params.j_s_max + k / 3.0 * std::max(0.0, params.emergency_jerk - params.j_s_max);
+          const VoxelSet lv = generate_voxels(built.scene, knots, level);
+          const auto ls = search_sequences(lv, build_voxel_graph(lv, built.scene, level));
+          if (!ls[0]) continue;
+          ReferenceCandidate c = reference_candidate(*ls[0], lv, built, level, *solver, &params);
+          if (c.failure == CandidateFailure::kNone && c.layers_used > best_layers) {
+            best_layers = c.layers_used;
+            best = std::move(c);
+          }
+        }
+        const Candidate& got = fast.candidates[0];
+        ASSERT_EQ(got.failure, CandidateFailure::kNone) << where;
+        ASSERT_EQ(best.failure, CandidateFailure::kNone) << where;
+        EXPECT_EQ(got.layers_used, best.layers_used) << where;
+        EXPECT_TRUE(same_bits(got.qp_objective, best.qp_objective)) << where;
+        EXPECT_TRUE(same_trajectory(got.trajectory, best.trajectory)) << where;
+        continue;
+      }
       for (int b = 0; b < 3; ++b) {
         const Candidate& got = fast.candidates[b];
         if (!built.scene.lanes[static_cast<int>(target_lane(static_cast<Behavior>(b)))].exists ||
@@ -229,6 +263,7 @@ TEST(FastPath, PlanningCyclesAreBitIdenticalToTheReferenceCycle) {
   }
   EXPECT_GT(compared, 1500);
   EXPECT_GT(successes, 800);
+  EXPECT_GT(reserve_cycles, 5);  // the reserve pass is compared too
 }
 
 // ------------------------------------------------------------------ stage by stage

@@ -173,10 +173,15 @@ void check_limits(const PlanResult& r, const PlannerParams& p, const char* where
     const TrajectoryPoint q = traj.at(t);
     ASSERT_LE(q.s_dot, v_hi + tv_hi) << where << " t " << t;
     ASSERT_GE(q.s_dot, v_lo - tv_lo) << where << " t " << t;
-    ASSERT_LE(std::abs(q.s_ddot), a_s + ta_s) << where << " t " << t;
+    // The braking reserve may brake (not accelerate) down to emergency_decel, at up to
+    // emergency_jerk.
+    ASSERT_LE(q.s_ddot, a_s + ta_s) << where << " t " << t;
+    ASSERT_GE(q.s_ddot, -(r.braking_reserve ? std::max(a_s, p.emergency_decel) : a_s) - ta_s)
+        << where << " t " << t;
     ASSERT_LE(std::abs(q.d_dot), vd + tvd) << where << " t " << t;
     ASSERT_LE(std::abs(q.d_ddot), a_d + ta_d) << where << " t " << t;
-    ASSERT_LE(std::abs(q.s_jerk), p.j_s_max + tol) << where << " t " << t;
+    ASSERT_LE(std::abs(q.s_jerk), (r.braking_reserve ? std::max(p.j_s_max, p.emergency_jerk) : p.j_s_max) + tol)
+        << where << " t " << t;
     ASSERT_LE(std::abs(q.d_jerk), p.j_d_max + tol) << where << " t " << t;
   }
   // C2 at joints, by evaluation from both sides.

@@ -131,7 +131,7 @@ TEST(ResultJson, TopLevelKeysInOrder) {
   const Json j = parsed(hand_built(), 7.0);
   std::vector<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
-  EXPECT_EQ(keys, (std::vector<std::string>{"status", "status_code", "behavior", "fallback", "message", "target_lane",
+  EXPECT_EQ(keys, (std::vector<std::string>{"status", "status_code", "behavior", "fallback", "braking_reserve", "message", "target_lane",
                                             "duration", "qps_solved", "timing_us", "samples", "candidates", "scene",
                                             "voxels", "corridor"}));
   EXPECT_EQ(j["status"], "success");

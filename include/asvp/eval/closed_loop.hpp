@@ -169,6 +169,7 @@ struct CycleRecord {
   int status = 0;          ///< Numeric asvp::Status.
   std::string status_name; ///< to_string(Status).
   bool fallback = false;   ///< Emergency trajectory.
+  bool braking_reserve = false; ///< Planned by the braking-reserve pass (PlanResult::braking_reserve).
   std::string behavior = "keep"; ///< Chosen behaviour.
   int target_lane = -1;    ///< Lane the plan ends in.
   int ego_lane = -1;       ///< Lane of the ego (reference line) this cycle.
@@ -240,6 +241,7 @@ struct RunMetrics {
   int cycles = 0;               ///< Planning cycles.
   int planning_failures = 0;    ///< Cycles with status != kSuccess.
   int fallbacks = 0;            ///< Cycles that returned the emergency trajectory.
+  int braking_reserve_cycles = 0; ///< Successful cycles planned by the braking-reserve pass.
   std::map<std::string, int> statuses; ///< Cycles per status name.
   double distance = 0.0;        ///< Ego x travelled [m].
   double mean_speed = 0.0;      ///< distance / simulated time [m/s].

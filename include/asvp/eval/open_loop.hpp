@@ -241,6 +241,7 @@ struct CaseResult {
   int cycles = 0;                    ///< Planning cycles run.
   int failed_cycles = 0;             ///< Status != kSuccess.
   int fallback_cycles = 0;           ///< Emergency trajectory.
+  int braking_reserve_cycles = 0;    ///< Successful cycles planned by the braking-reserve pass.
   int no_trajectory_cycles = 0;      ///< No trajectory at all.
   std::map<std::string, int> statuses; ///< Cycles per status name.
   bool collided = false;
@@ -285,6 +286,7 @@ struct GroupSummary {
   int successes = 0, failures = 0;   ///< Not for the human row.
   int collisions = 0, planning_failures = 0, missed_target = 0;
   int success_fallback_tolerant = 0; ///< No collision and in the target lane (fallbacks allowed).
+  int braking_reserve_cases = 0;     ///< Cases with at least one braking-reserve cycle.
   int full_window_cases = 0;         ///< Cases with the full configured window.
   double success = 0.0, failure = 0.0; ///< Rates 0-1.
   double risk = 0.0;                 ///< Pooled share of risky samples, 0-1.
