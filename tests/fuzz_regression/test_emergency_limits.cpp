@@ -1,13 +1,13 @@
-// Open planner defect found by fuzzing (built with ASVP_BUILD_WIP_TESTS=ON only, so CI stays
-// green while it is open; docs/robustness.md, "Fuzzing").
+// A planner defect found by fuzzing, fixed by 0cdb9db (docs/robustness.md, "Fuzzing").
 //
-// PlannerParams::validate() accepts any strictly positive deceleration and jerk limit, however
+// PlannerParams::validate() accepted any strictly positive deceleration and jerk limit, however
 // small. The emergency stop (the fallback returned with every non-success status) lasts
-// speed / deceleration plus acceleration / jerk: with a limit of 1e-300 it lasts ~1e300 s and
-// its samples overflow to inf. The planner fuzz target found it on 2026-12-13 (crashes/planner/crash-a4ee88ec...:
-// j_d_max = 1e-300, an ego with lateral acceleration 0.91 m/s^2, a repeated agent id; the
-// invalid_agent fallback lasts 2.2e300 s and is not finite at t = 1.1e299 s). The emergency
-// stop brakes at emergency_decel / emergency_jerk and steers at a_d_max / j_d_max.
+// speed / deceleration plus acceleration / jerk: with a limit of 1e-300 it lasted ~1e300 s and
+// its samples overflowed to inf. The planner fuzz target found it on 2026-12-13 (j_d_max =
+// 1e-300, an ego with lateral acceleration 0.91 m/s^2, a repeated agent id; the invalid_agent
+// fallback lasted 2.2e300 s and was not finite at t = 1.1e299 s). The reproducer is now part of
+// the planner corpus (fuzz/corpus/planner/regression-tiny-limits-a4ee88ec, replayed by
+// fuzz_regression.planner). Limits below 0.01 are now rejected by name.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,7 +23,7 @@
 namespace asvp {
 namespace {
 
-TEST(KnownDefectEmergency, TinyPositiveLimitsAreRejectedOrGiveAFiniteStop) {
+TEST(FuzzRegressionEmergency, TinyPositiveLimitsAreRejectedOrGiveAFiniteStop) {
   struct Case {
     const char* name;
     double PlannerParams::*field;
