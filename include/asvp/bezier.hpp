@@ -4,6 +4,7 @@
 /// every velocity / acceleration / jerk constraint row is built.
 
 #include <Eigen/Core>
+#include <span>
 #include <vector>
 
 namespace asvp {
@@ -33,6 +34,14 @@ public:
   PiecewiseBezier() = default;
   /// @pre knots strictly increasing, control_points.size() == 6 * (knots.size() - 1).
   PiecewiseBezier(std::vector<double> knots, std::vector<double> control_points);
+
+  /// The curve PiecewiseBezier(knots, control_points) would be (the empty curve outside the
+  /// precondition), copied into this curve's storage: no allocation once it has held as many
+  /// knots and control points. Times in [s], control points in the curve's unit.
+  /// @pre neither span aliases this curve's own knots() / control_points().
+  void assign(std::span<const double> knots, std::span<const double> control_points);
+  /// The empty curve, keeping the storage for a later assign().
+  void clear();
 
   /// Number of segments; 0 for the empty curve (default-constructed, or constructed from
   /// arguments outside the precondition).

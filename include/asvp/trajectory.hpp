@@ -4,6 +4,7 @@
 /// reference line, evaluable in Frenet and Cartesian coordinates at any t.
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "asvp/bezier.hpp"
@@ -37,6 +38,16 @@ public:
   Trajectory() = default;
   /// @pre s and d share their knots; reference is not null.
   Trajectory(PiecewiseBezier s, PiecewiseBezier d, std::shared_ptr<const ReferenceLine> reference);
+
+  /// The trajectory Trajectory(PiecewiseBezier(knots, s_points), PiecewiseBezier(knots,
+  /// d_points), reference) would be, in this trajectory's storage (PiecewiseBezier::assign):
+  /// no allocation once it has held as many segments. Knots in [s], s and d control points [m].
+  /// @pre as the constructor; the spans do not alias this trajectory's own curves.
+  void assign(std::span<const double> knots, std::span<const double> s_points,
+              std::span<const double> d_points, const std::shared_ptr<const ReferenceLine>& reference);
+  /// The empty trajectory (as default-constructed: no reference line), keeping the curves'
+  /// storage.
+  void clear();
 
   [[nodiscard]] bool empty() const { return s_.segment_count() == 0; }
   [[nodiscard]] double duration() const { return s_.end_time(); } ///< [s]

@@ -55,6 +55,25 @@ struct VoxelGraph {
 [[nodiscard]] VoxelGraph build_voxel_graph(const VoxelSet& voxels, const Scene& scene,
                                            const PlannerParams& params);
 
+/// Scratch storage of build_voxel_graph_into(), kept by the caller between cycles. Its
+/// contents between calls are unspecified; only its capacity carries over.
+struct VoxelGraphWorkspace {
+  /// Per layer, the edge lists beyond the layer's current voxel count, parked with their
+  /// storage (the voxel count of a layer changes from cycle to cycle).
+  std::vector<std::vector<std::vector<VoxelEdge>>> spare_edges;
+  /// Layers beyond the current layer count, parked the same way.
+  std::vector<std::vector<std::vector<VoxelEdge>>> spare_layers;
+};
+
+/// build_voxel_graph() into `out`: the result equals build_voxel_graph(voxels, scene, params)
+/// bit for bit whatever `out` held, and the storage of out.parents is reused at every level
+/// (layers, voxels, edge lists): each edge list reserves as many edges as its layer's
+/// predecessor has voxels (the most it can get), so there is no allocation once `out` and
+/// `workspace` have seen as many layers and voxels per layer.
+void build_voxel_graph_into(const VoxelSet& voxels, const Scene& scene,
+                            const PlannerParams& params, VoxelGraph& out,
+                            VoxelGraphWorkspace& workspace);
+
 /// A least-cost path through the graph for one behaviour.
 struct VoxelSequence {
   Behavior behavior = Behavior::kKeep; ///< Which behaviour it realises.
@@ -69,5 +88,23 @@ struct VoxelSequence {
 /// (the horizon is cut there). Ties go to the lower voxel index. nullopt = no such path.
 [[nodiscard]] std::array<std::optional<VoxelSequence>, 3> search_sequences(
     const VoxelSet& voxels, const VoxelGraph& graph);
+
+/// Scratch storage of search_sequences_into(), kept by the caller between cycles. Its contents
+/// between calls are unspecified; only its capacity carries over.
+struct SequenceWorkspace {
+  std::vector<std::vector<double>> best; ///< Least cost per layer and voxel (DP table).
+  std::vector<std::vector<int>> via;     ///< Best parent per layer and voxel.
+  /// Per behaviour, the sequence storage of a behaviour that found no sequence (an empty
+  /// optional cannot keep it), handed back when it finds one again.
+  std::array<VoxelSequence, 3> spare;
+};
+
+/// search_sequences() into `out` (indexed by Behavior): the result equals
+/// search_sequences(voxels, graph) bit for bit whatever `out` held, and each sequence's voxel
+/// vector is reused (parked in `workspace` while its behaviour has none): no allocation once
+/// `out` and `workspace` have seen as many layers and voxels per layer.
+void search_sequences_into(const VoxelSet& voxels, const VoxelGraph& graph,
+                           std::array<std::optional<VoxelSequence>, 3>& out,
+                           SequenceWorkspace& workspace);
 
 }  // namespace asvp

@@ -119,18 +119,40 @@ double bezier_value(const double* control_points, int count, double x) {
   return de_casteljau(stack.data(), count, x);
 }
 
-PiecewiseBezier::PiecewiseBezier(std::vector<double> knots, std::vector<double> control_points) {
-  // An argument outside the precondition gives the empty curve rather than undefined access.
+namespace {
+
+/// The constructor's precondition; outside it a curve is empty rather than undefined.
+bool valid_curve(std::span<const double> knots, std::span<const double> control_points) {
   bool valid = knots.size() >= 2 &&
                control_points.size() ==
                    static_cast<std::size_t>(kBezierControlPoints) * (knots.size() - 1);
   for (std::size_t i = 0; valid && i < knots.size(); ++i) {
     valid = std::isfinite(knots[i]) && (i == 0 || knots[i] > knots[i - 1]);
   }
-  if (valid) {
+  return valid;
+}
+
+}  // namespace
+
+PiecewiseBezier::PiecewiseBezier(std::vector<double> knots, std::vector<double> control_points) {
+  if (valid_curve(knots, control_points)) {
     knots_ = std::move(knots);
     ctrl_ = std::move(control_points);
   }
+}
+
+void PiecewiseBezier::assign(std::span<const double> knots, std::span<const double> control_points) {
+  if (!valid_curve(knots, control_points)) {
+    clear();
+    return;
+  }
+  knots_.assign(knots.begin(), knots.end());
+  ctrl_.assign(control_points.begin(), control_points.end());
+}
+
+void PiecewiseBezier::clear() {
+  knots_.clear();
+  ctrl_.clear();
 }
 
 int PiecewiseBezier::segment_at(double t) const {

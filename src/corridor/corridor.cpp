@@ -95,9 +95,16 @@ void open_crossing_early(Corridor& corridor, const VoxelSet& voxels, const Voxel
 Corridor build_corridor(const VoxelSet& voxels, const VoxelSequence& sequence, const Scene& scene,
                         const PlannerParams& params) {
   Corridor corridor;
+  corridor.segments.reserve(sequence.voxels.size());
+  build_corridor_into(voxels, sequence, scene, params, corridor);
+  return corridor;
+}
+
+void build_corridor_into(const VoxelSet& voxels, const VoxelSequence& sequence, const Scene& scene,
+                         const PlannerParams& params, Corridor& corridor) {
   corridor.behavior = sequence.behavior;
   corridor.switch_layer = sequence.switch_layer;
-  corridor.segments.reserve(sequence.voxels.size());
+  corridor.segments.clear();
   for (std::size_t i = 0; i < sequence.voxels.size(); ++i) {
     const Voxel& v = voxels.layers[i].voxels[sequence.voxels[i]];
     CorridorSegment seg;
@@ -153,7 +160,6 @@ Corridor build_corridor(const VoxelSet& voxels, const VoxelSequence& sequence, c
     seg.alpha_d = lane.centre;
     seg.beta_d = 0.0;
   }
-  return corridor;
 }
 
 }  // namespace asvp

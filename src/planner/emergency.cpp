@@ -20,6 +20,8 @@ namespace {
 constexpr double kKnotMerge = 1e-6;
 /// Shortest emergency trajectory, so that one always exists [s].
 constexpr double kMinDuration = 1e-3;
+/// Most knot candidates: 0, the end, the horizon and the 4 phase ends of each axis.
+constexpr std::size_t kMaxKnotCandidates = 11;
 
 /// Position, velocity and acceleration of one axis.
 struct AxisKinematics {
@@ -147,10 +149,19 @@ StopProfile stop_profile(double v0, double a0, double a_max, double j_max) {
 Trajectory emergency_trajectory(const FrenetState& initial,
                                 std::shared_ptr<const ReferenceLine> reference, double horizon,
                                 const PlannerParams& params) {
+  Trajectory out;
+  emergency_trajectory_into(initial, reference, horizon, params, out);
+  return out;
+}
+
+void emergency_trajectory_into(const FrenetState& initial,
+                               const std::shared_ptr<const ReferenceLine>& reference,
+                               double horizon, const PlannerParams& params, Trajectory& out) {
   if (!std::isfinite(initial.s) || !std::isfinite(initial.s_dot) ||
       !std::isfinite(initial.s_ddot) || !std::isfinite(initial.d) ||
       !std::isfinite(initial.d_dot) || !std::isfinite(initial.d_ddot)) {
-    return {};
+    out.clear();
+    return;
   }
   const StopProfile lon =
       stop_profile(initial.s_dot, initial.s_ddot, params.emergency_decel, params.emergency_jerk);
@@ -163,38 +174,42 @@ Trajectory emergency_trajectory(const FrenetState& initial,
       std::max({valid_horizon, lon.stop_time(), lat.stop_time(), kMinDuration});
 
   // Knots: 0, every phase boundary of both axes and the horizon inside (0, duration), the end.
-  std::vector<double> candidates{0.0, duration};
+  // At most 0, the end, the horizon and 4 boundaries per axis: fixed arrays, no allocation.
+  std::array<double, kMaxKnotCandidates> candidates{};
+  std::size_t count = 0;
+  candidates[count++] = 0.0;
+  candidates[count++] = duration;
   if (valid_horizon > 0.0 && valid_horizon < duration) {
-    candidates.push_back(valid_horizon);
+    candidates[count++] = valid_horizon;
   }
   for (const StopProfile* p : {&lon, &lat}) {
     double t = 0.0;
     for (double d : p->durations) {
       t += d;
       if (t > 0.0 && t < duration) {
-        candidates.push_back(t);
+        candidates[count++] = t;
       }
     }
   }
-  std::sort(candidates.begin(), candidates.end());
-  std::vector<double> knots{0.0};
-  for (double t : candidates) {
-    if (t - knots.back() > kKnotMerge) {
-      knots.push_back(t);
+  std::sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count));
+  std::array<double, kMaxKnotCandidates> knots{};
+  std::size_t knot_count = 1;
+  knots[0] = 0.0;
+  for (std::size_t c = 0; c < count; ++c) {
+    if (candidates[c] - knots[knot_count - 1] > kKnotMerge) {
+      knots[knot_count++] = candidates[c];
     }
   }
   // duration is the largest candidate (> kKnotMerge), so the last knot is it or within
   // kKnotMerge of it: end exactly at duration.
-  if (knots.size() < 2) {
-    knots.push_back(duration);
+  if (knot_count < 2) {
+    knots[knot_count++] = duration;
   }
-  knots.back() = duration;
+  knots[knot_count - 1] = duration;
 
-  const std::size_t pieces = knots.size() - 1;
-  std::vector<double> s_points;
-  std::vector<double> d_points;
-  s_points.reserve(pieces * kBezierControlPoints);
-  d_points.reserve(pieces * kBezierControlPoints);
+  const std::size_t pieces = knot_count - 1;
+  std::array<double, kBezierControlPoints * (kMaxKnotCandidates - 1)> s_points{};
+  std::array<double, kBezierControlPoints * (kMaxKnotCandidates - 1)> d_points{};
   for (std::size_t i = 0; i < pieces; ++i) {
     const double begin = knots[i];
     const double h = knots[i + 1] - begin;
@@ -203,12 +218,13 @@ Trajectory emergency_trajectory(const FrenetState& initial,
                                           profile_jerk(lon, middle), h);
     const auto d_piece = cubic_to_quintic(profile_state(lat, lat_start, begin),
                                           profile_jerk(lat, middle), h);
-    s_points.insert(s_points.end(), s_piece.begin(), s_piece.end());
-    d_points.insert(d_points.end(), d_piece.begin(), d_piece.end());
+    std::copy(s_piece.begin(), s_piece.end(), s_points.begin() + static_cast<std::ptrdiff_t>(kBezierControlPoints * i));
+    std::copy(d_piece.begin(), d_piece.end(), d_points.begin() + static_cast<std::ptrdiff_t>(kBezierControlPoints * i));
   }
-  PiecewiseBezier s_curve(knots, std::move(s_points));
-  PiecewiseBezier d_curve(std::move(knots), std::move(d_points));
-  return {std::move(s_curve), std::move(d_curve), std::move(reference)};
+  const std::size_t points = kBezierControlPoints * pieces;
+  out.assign(std::span<const double>(knots.data(), knot_count),
+             std::span<const double>(s_points.data(), points),
+             std::span<const double>(d_points.data(), points), reference);
 }
 
 }  // namespace asvp

@@ -22,6 +22,20 @@ Trajectory::Trajectory(PiecewiseBezier s, PiecewiseBezier d,
                        std::shared_ptr<const ReferenceLine> reference)
     : s_(std::move(s)), d_(std::move(d)), reference_(std::move(reference)) {}
 
+void Trajectory::assign(std::span<const double> knots, std::span<const double> s_points,
+                        std::span<const double> d_points,
+                        const std::shared_ptr<const ReferenceLine>& reference) {
+  s_.assign(knots, s_points);
+  d_.assign(knots, d_points);
+  reference_ = reference;
+}
+
+void Trajectory::clear() {
+  s_.clear();
+  d_.clear();
+  reference_.reset();
+}
+
 FrenetState Trajectory::frenet_at(double t) const {
   FrenetState f;
   f.s = s_.evaluate(t, 0);

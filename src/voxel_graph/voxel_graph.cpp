@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "asvp/reach.hpp"
+#include "common/keep_storage.hpp"
 
 namespace asvp {
 
@@ -71,22 +72,37 @@ bool intersection_check(const Voxel& child, const Voxel& parent, const VoxelSet&
 VoxelGraph build_voxel_graph(const VoxelSet& voxels, const Scene& scene,
                              const PlannerParams& params) {
   VoxelGraph graph;
+  VoxelGraphWorkspace workspace;
+  build_voxel_graph_into(voxels, scene, params, graph, workspace);
+  return graph;
+}
+
+void build_voxel_graph_into(const VoxelSet& voxels, const Scene& scene,
+                            const PlannerParams& params, VoxelGraph& graph,
+                            VoxelGraphWorkspace& ws) {
+  graph.root = -1;
   const std::size_t n = voxels.layers.size();
-  graph.parents.resize(n);
-  if (n == 0) return graph;
+  detail::resize_keeping(graph.parents, n, ws.spare_layers);
+  if (n == 0) return;
+  if (ws.spare_edges.size() < n) ws.spare_edges.resize(n);
   for (const Voxel& v : voxels.layers[0].voxels) {
     if (v.lane == LaneTag::kCurrent && v.s.contains(scene.ego.s)) {
       graph.root = v.index;
       break;
     }
   }
-  graph.parents[0].resize(voxels.layers[0].voxels.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    detail::resize_keeping(graph.parents[i], voxels.layers[i].voxels.size(), ws.spare_edges[i]);
+    for (auto& edges : graph.parents[i]) edges.clear();
+  }
   for (std::size_t i = 1; i < n; ++i) {
     const auto& layer = voxels.layers[i].voxels;
     const auto& previous = voxels.layers[i - 1].voxels;
-    graph.parents[i].resize(layer.size());
     for (const Voxel& child : layer) {
       auto& edges = graph.parents[i][child.index];
+      // The most edges a voxel can get: a list that has held them never allocates again,
+      // whichever voxel of later cycles lands at this position.
+      edges.reserve(previous.size());
       for (const Voxel& parent : previous) {
         if (!lane_check(child, parent)) continue;
         if (!intersection_check(child, parent, voxels, scene, params)) continue;
@@ -96,18 +112,48 @@ VoxelGraph build_voxel_graph(const VoxelSet& voxels, const Scene& scene,
       }
     }
   }
-  return graph;
 }
 
 std::array<std::optional<VoxelSequence>, 3> search_sequences(const VoxelSet& voxels,
                                                              const VoxelGraph& graph) {
   std::array<std::optional<VoxelSequence>, 3> result;
+  SequenceWorkspace workspace;
+  search_sequences_into(voxels, graph, result, workspace);
+  return result;
+}
+
+namespace {
+
+// No sequence for behaviour b: its storage goes to the workspace (an empty optional has none).
+void park(std::optional<VoxelSequence>& slot, VoxelSequence& spare) {
+  if (!slot) return;
+  spare = std::move(*slot);
+  slot.reset();
+}
+
+// The sequence of behaviour b, with the storage it had or had parked.
+VoxelSequence& engage(std::optional<VoxelSequence>& slot, VoxelSequence& spare) {
+  if (!slot) slot.emplace(std::move(spare));
+  return *slot;
+}
+
+}  // namespace
+
+void search_sequences_into(const VoxelSet& voxels, const VoxelGraph& graph,
+                           std::array<std::optional<VoxelSequence>, 3>& result,
+                           SequenceWorkspace& ws) {
   const std::size_t n = voxels.layers.size();
-  if (n == 0 || graph.root < 0 || graph.parents.size() != n) return result;
+  if (n == 0 || graph.root < 0 || graph.parents.size() != n) {
+    for (int b = 0; b < 3; ++b) park(result[b], ws.spare[b]);
+    return;
+  }
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // best[i][j]: least cost from the root to voxel j of layer i; via[i][j]: its parent.
-  std::vector<std::vector<double>> best(n);
-  std::vector<std::vector<int>> via(n);
+  // Only the first n rows are used (never shrunk: the rows keep their storage).
+  auto& best = ws.best;
+  auto& via = ws.via;
+  if (best.size() < n) best.resize(n);
+  if (via.size() < n) via.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     best[i].assign(voxels.layers[i].voxels.size(), kInf);
     via[i].assign(voxels.layers[i].voxels.size(), -1);
@@ -128,7 +174,9 @@ std::array<std::optional<VoxelSequence>, 3> search_sequences(const VoxelSet& vox
     }
   }
   for (Behavior b : {Behavior::kKeep, Behavior::kLeft, Behavior::kRight}) {
+    const int bi = static_cast<int>(b);
     const LaneTag lane = target_lane(b);
+    bool found = false;
     for (std::size_t depth = n; depth-- > 0;) {
       int pick = -1;
       for (std::size_t j = 0; j < best[depth].size(); ++j) {
@@ -136,9 +184,10 @@ std::array<std::optional<VoxelSequence>, 3> search_sequences(const VoxelSet& vox
         if (pick < 0 || best[depth][j] < best[depth][pick]) pick = static_cast<int>(j);
       }
       if (pick < 0) continue;
-      VoxelSequence seq;
+      VoxelSequence& seq = engage(result[bi], ws.spare[bi]);
       seq.behavior = b;
       seq.cost = best[depth][pick];
+      seq.switch_layer = -1;
       seq.voxels.assign(depth + 1, -1);
       int j = pick;
       for (std::size_t i = depth + 1; i-- > 0;) {
@@ -154,11 +203,11 @@ std::array<std::optional<VoxelSequence>, 3> search_sequences(const VoxelSet& vox
           }
         }
       }
-      result[static_cast<int>(b)] = std::move(seq);
+      found = true;
       break;
     }
+    if (!found) park(result[bi], ws.spare[bi]);
   }
-  return result;
 }
 
 }  // namespace asvp

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "asvp/reach.hpp"
+#include "common/keep_storage.hpp"
 
 namespace asvp {
 
@@ -29,7 +30,14 @@ Occupancy agent_occupancy(const FrenetAgent& agent, int agent_index, double lt, 
 
 std::vector<FreeRange> free_ranges(const Interval& reach, std::vector<Occupancy> occupancies) {
   std::vector<FreeRange> ranges;
-  if (reach.empty()) return ranges;
+  free_ranges_into(reach, occupancies, ranges);
+  return ranges;
+}
+
+void free_ranges_into(const Interval& reach, std::vector<Occupancy>& occupancies,
+                      std::vector<FreeRange>& ranges) {
+  ranges.clear();
+  if (reach.empty()) return;
   // Deterministic order: by lower end, then by agent index.
   std::sort(occupancies.begin(), occupancies.end(), [](const Occupancy& x, const Occupancy& y) {
     if (x.s.lo != y.s.lo) return x.s.lo < y.s.lo;
@@ -59,7 +67,6 @@ std::vector<FreeRange> free_ranges(const Interval& reach, std::vector<Occupancy>
     if (cursor >= reach.hi) break;
   }
   if (cursor < reach.hi) ranges.push_back({{cursor, reach.hi}, beyond, rear});
-  return ranges;
 }
 
 namespace {
@@ -102,11 +109,16 @@ Interval current_lane_bounds(const Scene& scene, int layer, double lt, double ut
 VoxelSet generate_voxels(const Scene& scene, const std::vector<double>& knots,
                          const PlannerParams& params) {
   VoxelSet set;
-  if (knots.size() < 2) return set;
-  const std::size_t n = knots.size() - 1;
-  set.layers.resize(n);
-  std::vector<Occupancy> occupancies;
-  occupancies.reserve(scene.agents.size());
+  VoxelWorkspace workspace;
+  generate_voxels_into(scene, knots, params, set, workspace);
+  return set;
+}
+
+void generate_voxels_into(const Scene& scene, const std::vector<double>& knots,
+                          const PlannerParams& params, VoxelSet& set, VoxelWorkspace& ws) {
+  const std::size_t n = knots.size() < 2 ? 0 : knots.size() - 1;
+  detail::resize_keeping(set.layers, n, ws.spare_layers);
+  std::vector<Occupancy>& occupancies = ws.occupancies;
   const double half_width = 0.5 * scene.ego_width;
   for (std::size_t i = 0; i < n; ++i) {
     VoxelLayer& layer = set.layers[i];
@@ -116,6 +128,7 @@ VoxelSet generate_voxels(const Scene& scene, const std::vector<double>& knots,
     layer.reach = longitudinal_reach(scene.ego.s, scene.ego.s_dot, scene.ego.s_ddot, layer.lt,
                                      layer.ut, params.a_s_max, params.j_s_max, params.v_min,
                                      params.v_max);
+    layer.voxels.clear();
     for (LaneTag tag : {LaneTag::kRight, LaneTag::kCurrent, LaneTag::kLeft}) {
       const int t = static_cast<int>(tag);
       const LaneBand& band = scene.lanes[t];
@@ -137,7 +150,8 @@ VoxelSet generate_voxels(const Scene& scene, const std::vector<double>& knots,
           tag == LaneTag::kCurrent
               ? current_lane_bounds(scene, static_cast<int>(i), layer.lt, layer.ut, params)
               : Interval{band.d.lo + half_width, band.d.hi - half_width};
-      for (const FreeRange& range : free_ranges(layer.reach, occupancies)) {
+      free_ranges_into(layer.reach, occupancies, ws.ranges);
+      for (const FreeRange& range : ws.ranges) {
         Voxel v;
         v.lane = tag;
         v.layer = static_cast<int>(i);
@@ -152,7 +166,6 @@ VoxelSet generate_voxels(const Scene& scene, const std::vector<double>& knots,
       }
     }
   }
-  return set;
 }
 
 }  // namespace asvp
