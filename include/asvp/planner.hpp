@@ -30,10 +30,12 @@ public:
   /// Plans from `input`. Never throws; every outcome is a Status in the result.
   [[nodiscard]] PlanResult plan(const PlanningInput& input);
   /// The same plan into `out` (every field is overwritten: the result equals plan(input), bit
-  /// for bit, whatever `out` held), reusing the storage of out's vectors and strings. With one
-  /// PlanResult kept across cycles, a steady-state cycle allocates only inside the stages that
-  /// return their results by value (voxels, graph, sequence search, corridor) and for each
-  /// attempt's trajectory (docs/performance.md, "Allocations").
+  /// for bit, whatever `out` held), reusing the storage of out's vectors and strings at every
+  /// level (voxels per layer, edge lists, sequences, corridors, trajectories, messages); the
+  /// planner keeps the stages' workspaces. With one PlanResult kept across cycles, a cycle
+  /// allocates outside the QP code (src/qp) only where it needs more storage than every
+  /// earlier cycle (more agents, voxels in a layer, edges of a voxel, a new road): none once
+  /// the traffic's sizes have been seen (docs/performance.md, "Allocations").
   void plan(const PlanningInput& input, PlanResult& out);
 
   [[nodiscard]] const PlannerParams& params() const { return params_; }

@@ -12,8 +12,8 @@
 ///  - the collision check skips an agent at a sample when the bounding circles of the two
 ///    footprints are apart by more than 1e-6 m (then the separating-axis test cannot report an
 ///    overlap) and computes the ego heading only for the agents left;
-///  - storage is reused between calls (no allocation once the workspace has grown, except
-///    for the message of a failed check).
+///  - storage is reused between calls, the report's message included (no allocation once the
+///    workspace has grown).
 /// tests/core/test_fast_path.cpp compares both on the benchmark-style corpus.
 
 #include <vector>
@@ -27,10 +27,12 @@ struct VerificationWorkspace {
   CurveCache s;
   CurveCache d;
   std::vector<int> near;
+  VerificationReport report;  // the last call's report (its message storage is reused)
 };
 
-/// verify_trajectory() with a workspace.
-[[nodiscard]] VerificationReport verify_trajectory_fast(
+/// verify_trajectory() with a workspace. The report lives in workspace.report (valid until the
+/// next call): a failed check's message is built in its kept string.
+[[nodiscard]] const VerificationReport& verify_trajectory_fast(
     const Trajectory& trajectory, const Corridor& corridor, const FrenetState& initial,
     const std::vector<SegmentLimits>& s_limits, const std::vector<SegmentLimits>& d_limits,
     const Scene& scene, const PlannerParams& params, VerificationWorkspace& workspace);

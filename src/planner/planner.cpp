@@ -16,6 +16,7 @@
 #include "asvp/trajectory_qp.hpp"
 #include "asvp/verification.hpp"
 #include "planner/fast_verification.hpp"
+#include "common/keep_storage.hpp"
 #include "qp/axis_qp_builder.hpp"
 
 namespace asvp {
@@ -370,6 +371,7 @@ struct CandidateWorkspace {
   detail::AxisQpBuilder qp;              // the axis QPs (constant matrices kept)
   detail::VerificationWorkspace verification;
   std::vector<double> s_points, d_points;
+  Trajectory attempt;                    // the trajectory being verified
   // Solutions by segment count (solve_into reuses the storage of x when its size matches).
   std::vector<QpSolution> xs, xd;
 };
@@ -381,6 +383,12 @@ struct Planner::Workspace {
   std::vector<double> knots;
   std::optional<ParamError> param_error;
   CandidateWorkspace candidate;
+  // The stages' scratch storage and outputs (voxels and graph go straight into the result).
+  VoxelWorkspace voxels;
+  VoxelGraphWorkspace graph;
+  SequenceWorkspace sequence_search;
+  std::array<std::optional<VoxelSequence>, 3> sequences;
+  std::array<VoxelSequence, 3> spare_sequences;  // of candidates that have none this cycle
   SceneBuild built;           // build_scene_into()'s status and reference (scene: the result's)
   detail::SceneCache scene_cache;
 };
@@ -420,7 +428,7 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
                      CandidateWorkspace& ws) {
   const VoxelSequence& seq = *cand.sequence;
   auto t_build = Clock::now();
-  ws.full = build_corridor(voxels, seq, scene, params);
+  build_corridor_into(voxels, seq, scene, params, ws.full);
   timing.qp_build_us += micros_since(t_build);
   const Corridor& full = ws.full;
   const int full_len = static_cast<int>(full.segments.size());
@@ -485,16 +493,16 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
         ws.s_points[static_cast<std::size_t>(k)] = xs.x(k) + s_origin;
       }
       ws.d_points.assign(xd.x.data(), xd.x.data() + xd.x.size());
-      Trajectory trajectory(PiecewiseBezier(knots, ws.s_points), PiecewiseBezier(knots, ws.d_points),
-                            reference);
-      const VerificationReport report = detail::verify_trajectory_fast(
+      Trajectory& trajectory = ws.attempt;
+      trajectory.assign(knots, ws.s_points, ws.d_points, reference);
+      const VerificationReport& report = detail::verify_trajectory_fast(
           trajectory, corridor, scene.ego, s_limits, d_limits, scene, params, ws.verification);
       timing.verification_us += micros_since(t_verify);
       if (report.ok) {
         cand.failure = CandidateFailure::kNone;
         cand.reason.clear();
         cand.qp_objective = xs.objective + xd.objective;
-        cand.trajectory = std::move(trajectory);
+        cand.trajectory = trajectory;  // copy into the kept storage
         double cost = 0.0;
         for (int i = 1; i < len; ++i) {
           const Voxel& child = voxels.layers[i].voxels[seq.voxels[i]];
@@ -522,12 +530,23 @@ PlanResult Planner::plan(const PlanningInput& input) {
 
 namespace {
 
+// Room for every message of the planning loop (the longest, of an emergency after three failed
+// candidates, is about 300 characters): reserved once, so that a kept result's strings do not
+// grow with the messages of later cycles.
+constexpr std::size_t kMessageCapacity = 512;
+constexpr std::size_t kReasonCapacity = 256;
+
+void reserve_text(std::string& text, std::size_t capacity) {
+  if (text.capacity() < capacity) text.reserve(capacity);
+}
+
 // A candidate with nothing planned yet (its storage kept: sequence, corridor and trajectory are
 // overwritten or emptied by the candidate loop).
 void reset_candidate(Candidate& cand, Behavior behavior) {
   cand.behavior = behavior;
   cand.failure = CandidateFailure::kNotAttempted;
   cand.reason.clear();
+  reserve_text(cand.reason, kReasonCapacity);
   cand.layers_used = 0;
   cand.tail_removals = 0;
   cand.qps_solved = 0;
@@ -536,25 +555,52 @@ void reset_candidate(Candidate& cand, Behavior behavior) {
   cand.qp_objective = 0.0;
 }
 
-// The parts of a result the candidate loop did not produce, as plan() into a fresh result
-// leaves them (used where a cycle ends early).
-void clear_planning_output(PlanResult& result) {
-  for (int b = 0; b < 3; ++b) {
-    Candidate& cand = result.candidates[b];
-    reset_candidate(cand, static_cast<Behavior>(b));
-    cand.sequence.reset();
-    cand.corridor = Corridor{};
-    cand.trajectory = Trajectory();
-  }
-  result.voxels = VoxelSet{};
-  result.graph = VoxelGraph{};
-  result.qps_solved = 0;
+// A default-constructed corridor, keeping the segments' storage.
+void clear_corridor(Corridor& corridor) {
+  corridor.behavior = Behavior::kKeep;
+  corridor.segments.clear();
+  corridor.switch_layer = -1;
 }
+
+// An empty candidate sequence; its storage is parked in `spare` (an empty optional has none).
+void clear_sequence(std::optional<VoxelSequence>& sequence, VoxelSequence& spare) {
+  if (!sequence) return;
+  spare = std::move(*sequence);
+  sequence.reset();
+}
+
+// What a candidate without sequence holds, as in a fresh result (storage kept).
+void clear_candidate_output(Candidate& cand, VoxelSequence& spare) {
+  clear_sequence(cand.sequence, spare);
+  clear_corridor(cand.corridor);
+  cand.trajectory.clear();
+}
+
 
 void append_int(std::string& out, int value) {
   char buffer[16];
   const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
   out.append(buffer, end);
+}
+
+}  // namespace
+
+namespace {
+
+// The parts of a result the candidate loop did not produce, as plan() into a fresh result
+// leaves them (used where a cycle ends early). The storage of sequences, voxels and graph is
+// parked in the workspaces for the next cycle.
+void clear_planning_output(PlanResult& result, std::array<VoxelSequence, 3>& spare_sequences,
+                           VoxelWorkspace& voxels, VoxelGraphWorkspace& graph) {
+  for (int b = 0; b < 3; ++b) {
+    Candidate& cand = result.candidates[b];
+    reset_candidate(cand, static_cast<Behavior>(b));
+    clear_candidate_output(cand, spare_sequences[b]);
+  }
+  detail::resize_keeping(result.voxels.layers, 0, voxels.spare_layers);
+  detail::resize_keeping(result.graph.parents, 0, graph.spare_layers);
+  result.graph.root = -1;
+  result.qps_solved = 0;
 }
 
 }  // namespace
@@ -566,16 +612,21 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
   // scene) by assignments that reuse their storage.
   result.status = Status::kInternalError;
   result.message.clear();
+  reserve_text(result.message, kMessageCapacity);
   result.fallback = false;
   result.behavior = Behavior::kKeep;
   result.target_lane = -1;
   result.timing = StageTimings{};
   result.qps_solved = 0;
   for (int b = 0; b < 3; ++b) reset_candidate(result.candidates[b], static_cast<Behavior>(b));
+  Workspace& ws = *workspace_;
+  const auto clear_output = [&] {
+    clear_planning_output(result, ws.spare_sequences, ws.voxels, ws.graph);
+  };
   if (workspace_->param_error) {
-    clear_planning_output(result);
+    clear_output();
     result.scene = Scene{};
-    result.trajectory = Trajectory();
+    result.trajectory.clear();
     result.status = Status::kInvalidParams;
     result.message = workspace_->param_error->message;
     result.timing.total_us = micros_since(t_start);
@@ -584,13 +635,13 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
   const PlannerParams& params = params_;
   std::shared_ptr<const ReferenceLine> reference;
   int ego_lane = -1;
-  auto emergency = [&](Status status, std::string message) {
+  // The message is the caller's to set (built in result.message's kept storage).
+  auto emergency = [&](Status status) {
     result.status = status;
-    result.message = std::move(message);
-    result.trajectory = Trajectory();
+    result.trajectory.clear();
     if (reference) {
-      result.trajectory =
-          emergency_trajectory(result.scene.ego, reference, workspace_->knots.back(), params);
+      emergency_trajectory_into(result.scene.ego, reference, workspace_->knots.back(), params,
+                                result.trajectory);
       result.fallback = true;
       result.behavior = Behavior::kKeep;
       result.target_lane = ego_lane;
@@ -601,12 +652,13 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
   // before it may be incomplete).
   auto emergency_after_exception = [&](const char* what) {  // nullptr: not a std::exception
     try {
-      clear_planning_output(result);
-      emergency(Status::kInternalError, what != nullptr ? std::string("exception: ") + what
-                                                        : std::string("unknown exception"));
+      clear_output();
+      result.message.assign(what != nullptr ? "exception: " : "unknown exception");
+      if (what != nullptr) result.message.append(what);
+      emergency(Status::kInternalError);
     } catch (...) {
       result.status = Status::kInternalError;
-      result.trajectory = Trajectory();
+      result.trajectory.clear();
       result.fallback = false;
     }
   };
@@ -620,13 +672,13 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
       ego_lane = built.ego_lane;
     }
     if (built.status != Status::kSuccess) {
-      clear_planning_output(result);
+      clear_output();
+      result.message = built.message;
       if (built.ego_valid) {
-        emergency(built.status, built.message);
+        emergency(built.status);
       } else {
-        result.trajectory = Trajectory();
+        result.trajectory.clear();
         result.status = built.status;
-        result.message = built.message;
       }
       result.timing.total_us = micros_since(t_start);
       return;
@@ -634,11 +686,12 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
     const Scene& scene = result.scene;
 
     t = Clock::now();
-    result.voxels = generate_voxels(scene, workspace_->knots, params);
+    generate_voxels_into(scene, ws.knots, params, result.voxels, ws.voxels);
     result.timing.voxels_us = micros_since(t);
     t = Clock::now();
-    result.graph = build_voxel_graph(result.voxels, scene, params);
-    const auto sequences = search_sequences(result.voxels, result.graph);
+    build_voxel_graph_into(result.voxels, scene, params, result.graph, ws.graph);
+    const auto& sequences = ws.sequences;
+    search_sequences_into(result.voxels, result.graph, ws.sequences, ws.sequence_search);
     result.timing.graph_us = micros_since(t);
 
     const int full_layers = static_cast<int>(result.voxels.layers.size());
@@ -655,20 +708,20 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
           cand.reason.assign(result.graph.root < 0 ? "no layer-0 voxel contains the ego"
                                                    : "no voxel sequence ends in the lane");
         }
-        cand.sequence.reset();
-        cand.corridor = Corridor{};
-        cand.trajectory = Trajectory();
+        clear_candidate_output(cand, ws.spare_sequences[b]);
         continue;
       }
       any_sequence = true;
-      cand.sequence = sequences[b];
+      // Into the kept (or parked) storage.
+      if (!cand.sequence) cand.sequence.emplace(std::move(ws.spare_sequences[b]));
+      *cand.sequence = *sequences[b];
       if (solve_candidate(cand, result.voxels, scene, reference, params, *workspace_->solver,
                           result.timing, workspace_->candidate)) {
         cand.selection_cost = cand.sequence_cost +
                               params.missing_layer_cost * (full_layers - cand.layers_used) +
                               (cand.behavior == Behavior::kKeep ? 0.0 : params.lane_change_penalty);
       } else {
-        cand.trajectory = Trajectory();
+        cand.trajectory.clear();
       }
       result.qps_solved += cand.qps_solved;
     }
@@ -690,12 +743,16 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
       }
     }
     if (chosen < 0) {
-      std::string why;
+      // "<behaviour>: <failure> (<reason>); ...", into the kept string.
+      std::string& why = result.message;
+      reserve_text(why, kMessageCapacity);
+      why.clear();
       for (const Candidate& cand : result.candidates) {
-        why += std::string(why.empty() ? "" : "; ") + to_string(cand.behavior) + ": " +
-               to_string(cand.failure) + (cand.reason.empty() ? "" : " (" + cand.reason + ")");
+        if (!why.empty()) why.append("; ");
+        why.append(to_string(cand.behavior)).append(": ").append(to_string(cand.failure));
+        if (!cand.reason.empty()) why.append(" (").append(cand.reason).append(")");
       }
-      emergency(any_sequence ? Status::kAllCandidatesFailed : Status::kNoCorridor, why);
+      emergency(any_sequence ? Status::kAllCandidatesFailed : Status::kNoCorridor);
     } else {
       Candidate& cand = result.candidates[chosen];
       result.status = Status::kSuccess;

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <cstdio>
+#include <string>
 
 #include "asvp/geometry.hpp"
 #include "planner/fast_verification.hpp"
@@ -11,28 +12,56 @@ namespace asvp {
 
 namespace {
 
+/// Room for a message part with up to two doubles printed with %f (at most 317 characters each).
+constexpr std::size_t kTextSize = 800;
+
+void append_int(std::string& out, int value) {
+  char buffer[16];
+  const int n = std::snprintf(buffer, sizeof buffer, "%d", value);
+  if (n > 0) out.append(buffer, static_cast<std::size_t>(n));
+}
+
+// As an ostream with default flags prints a double (%g, precision 6).
+void append_general(std::string& out, double value) {
+  char buffer[64];
+  const int n = std::snprintf(buffer, sizeof buffer, "%.*g", 6, value);
+  if (n > 0) out.append(buffer, std::min(static_cast<std::size_t>(n), sizeof buffer - 1));
+}
+
 struct Checker {
   double tolerance;
-  VerificationReport report;
+  VerificationReport& report;
 
   // Records a violation of `value` against `bounds`; returns false on the first failure.
   bool within(double value, const Interval& bounds, const char* what, int segment, int k) {
     const double excess = std::max(bounds.lo - value, value - bounds.hi);
-    if (!std::isfinite(value)) return fail(std::string(what) + " is not finite", segment, k, 0.0);
+    if (!std::isfinite(value)) return fail(what, " is not finite", segment, k, 0.0);
     if (excess > 0.0) report.worst_violation = std::max(report.worst_violation, excess);
-    if (excess > tolerance) return fail(what, segment, k, excess);
+    if (excess > tolerance) return fail(what, "", segment, k, excess);
     return true;
   }
-  bool fail(const std::string& what, int segment, int k, double excess) {
+  // The first failure as "<what><suffix> violated at segment <segment>[, control point
+  // <k>][ by <excess>]", appended to the report's own string: a failed attempt of the
+  // planning loop builds no temporary strings (no allocation once the string has grown).
+  bool fail(const char* what, const char* suffix, int segment, int k, double excess) {
     if (report.reason.empty()) {
-      std::ostringstream out;
-      out << what << " violated at segment " << segment;
-      if (k >= 0) out << ", control point " << k;
-      if (excess > 0.0) out << " by " << excess;
-      report.reason = out.str();
+      std::string& r = report.reason;
+      r.append(what).append(suffix).append(" violated at segment ");
+      append_int(r, segment);
+      if (k >= 0) {
+        r.append(", control point ");
+        append_int(r, k);
+      }
+      if (excess > 0.0) {
+        r.append(" by ");
+        append_general(r, excess);
+      }
     }
     report.ok = false;
     return false;
+  }
+  bool fail(const char* what, int segment, int k, double excess) {
+    return fail(what, "", segment, k, excess);
   }
 };
 
@@ -97,12 +126,13 @@ VerificationReport verify_trajectory(const Trajectory& trajectory, const Corrido
                                      const std::vector<SegmentLimits>& s_limits,
                                      const std::vector<SegmentLimits>& d_limits,
                                      const Scene& scene, const PlannerParams& params) {
-  Checker check{params.verification_tolerance, {true, {}, 0.0}};
+  VerificationReport report{true, {}, 0.0};
+  Checker check{params.verification_tolerance, report};
   const int n = trajectory.s().segment_count();
   if (n != static_cast<int>(corridor.segments.size()) || n != trajectory.d().segment_count() ||
       static_cast<int>(s_limits.size()) != n || static_cast<int>(d_limits.size()) != n) {
     check.fail("segment count mismatch", 0, -1, 0.0);
-    return check.report;
+    return report;
   }
   for (int i = 0; i < n; ++i) {
     const CorridorSegment& seg = corridor.segments[i];
@@ -118,7 +148,7 @@ VerificationReport verify_trajectory(const Trajectory& trajectory, const Corrido
       for (int order = 0; order <= 3; ++order) {
         const Eigen::VectorXd cp = curve.derivative_control_points(i, order);
         for (int k = 0; k < cp.size(); ++k) {
-          if (!check.within(cp[k], bounds[order], names[order], i, k)) return check.report;
+          if (!check.within(cp[k], bounds[order], names[order], i, k)) return report;
         }
       }
       if (axis == 0 && params.front_agent == FrontAgentMode::kHardDistance &&
@@ -126,7 +156,7 @@ VerificationReport verify_trajectory(const Trajectory& trajectory, const Corrido
         const Eigen::VectorXd cp = curve.derivative_control_points(i, 0);
         for (int k = 0; k < cp.size(); ++k) {
           if (!check.within(cp[k], {-INFINITY, seg.hard_front_limit}, "front safe distance", i, k)) {
-            return check.report;
+            return report;
           }
         }
       }
@@ -143,10 +173,10 @@ VerificationReport verify_trajectory(const Trajectory& trajectory, const Corrido
         const double b = right[0];
         const double scale = std::max(1.0, std::max(std::abs(a), std::abs(b)));
         if (std::abs(a - b) > params.verification_tolerance * scale) {
-          check.fail("C2 continuity (order " + std::to_string(order) + ") at t = " +
-                         std::to_string(t),
-                     i, -1, std::abs(a - b));
-          return check.report;
+          char what[kTextSize];
+          std::snprintf(what, sizeof what, "C2 continuity (order %d) at t = %f", order, t);
+          check.fail(what, i, -1, std::abs(a - b));
+          return report;
         }
       }
     }
@@ -163,7 +193,7 @@ VerificationReport verify_trajectory(const Trajectory& trajectory, const Corrido
     const double scale = std::max(1.0, std::abs(initial_values[k]));
     if (!(std::abs(start_values[k] - initial_values[k]) <= params.verification_tolerance * scale)) {
       check.fail(initial_names[k], 0, -1, std::abs(start_values[k] - initial_values[k]));
-      return check.report;
+      return report;
     }
   }
   // Curvature where the vehicle moves fast enough for it to mean something.
@@ -173,24 +203,30 @@ VerificationReport verify_trajectory(const Trajectory& trajectory, const Corrido
     const double t = std::min(end, i * params.verification_dt);
     const TrajectoryPoint p = trajectory.at(t);
     if (!p.cartesian_valid) {
-      check.fail("Cartesian conversion at t = " + std::to_string(t), 0, -1, 0.0);
-      return check.report;
+      char what[kTextSize];
+      std::snprintf(what, sizeof what, "Cartesian conversion at t = %f", t);
+      check.fail(what, 0, -1, 0.0);
+      return report;
     }
     if (p.speed >= params.curvature_check_min_speed &&
         std::abs(p.curvature) > params.curvature_max + params.verification_tolerance) {
-      check.fail("curvature " + std::to_string(p.curvature) + " at t = " + std::to_string(t),
+      char what[kTextSize];
+      std::snprintf(what, sizeof what, "curvature %f at t = %f", p.curvature, t);
+      check.fail(what,
                  trajectory.s().segment_at(t), -1, std::abs(p.curvature) - params.curvature_max);
-      return check.report;
+      return report;
     }
   }
   int agent = -1;
   const double hit = first_collision_time(trajectory, scene, params.verification_dt, &agent);
   if (hit >= 0.0) {
-    check.fail("collision with agent id " + std::to_string(scene.agents[agent].id) +
-                   " at t = " + std::to_string(hit),
+    char what[kTextSize];
+    std::snprintf(what, sizeof what, "collision with agent id %d at t = %f",
+                  scene.agents[agent].id, hit);
+    check.fail(what,
                trajectory.s().segment_at(hit), -1, 0.0);
   }
-  return check.report;
+  return report;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -209,6 +245,8 @@ constexpr double kCircleMargin = 1e-6;
 /// Relative size, against its terms, below which the closed-form curvature is not trusted to
 /// decide the check (its difference to the trigonometric form is ~1e-15 of them).
 constexpr double kCurvatureScreen = 1e-9;
+/// Reserved for the report's message.
+constexpr std::size_t kReasonCapacity = 256;
 
 }  // namespace
 
@@ -253,13 +291,17 @@ double first_collision_time_fast(const Trajectory& trajectory, const Scene& scen
   return -1.0;
 }
 
-VerificationReport verify_trajectory_fast(const Trajectory& trajectory, const Corridor& corridor,
-                                          const FrenetState& initial,
-                                          const std::vector<SegmentLimits>& s_limits,
-                                          const std::vector<SegmentLimits>& d_limits,
-                                          const Scene& scene, const PlannerParams& params,
-                                          VerificationWorkspace& ws) {
-  Checker check{params.verification_tolerance, {true, {}, 0.0}};
+const VerificationReport& verify_trajectory_fast(
+    const Trajectory& trajectory, const Corridor& corridor, const FrenetState& initial,
+    const std::vector<SegmentLimits>& s_limits, const std::vector<SegmentLimits>& d_limits,
+    const Scene& scene, const PlannerParams& params, VerificationWorkspace& ws) {
+  VerificationReport& report = ws.report;
+  report.ok = true;
+  report.reason.clear();
+  report.worst_violation = 0.0;
+  // Longer than any message of the checks (about 100 characters): reserved once.
+  if (report.reason.capacity() < kReasonCapacity) report.reason.reserve(kReasonCapacity);
+  Checker check{params.verification_tolerance, report};
   const int n = trajectory.s().segment_count();
   if (n != static_cast<int>(corridor.segments.size()) || n != trajectory.d().segment_count() ||
       static_cast<int>(s_limits.size()) != n || static_cast<int>(d_limits.size()) != n) {
@@ -305,9 +347,9 @@ VerificationReport verify_trajectory_fast(const Trajectory& trajectory, const Co
         const double b = curve->control_points(i + 1, order)[0];
         const double scale = std::max(1.0, std::max(std::abs(a), std::abs(b)));
         if (std::abs(a - b) > params.verification_tolerance * scale) {
-          check.fail("C2 continuity (order " + std::to_string(order) + ") at t = " +
-                         std::to_string(t),
-                     i, -1, std::abs(a - b));
+          char what[kTextSize];
+          std::snprintf(what, sizeof what, "C2 continuity (order %d) at t = %f", order, t);
+          check.fail(what, i, -1, std::abs(a - b));
           return check.report;
         }
       }
@@ -349,13 +391,17 @@ VerificationReport verify_trajectory_fast(const Trajectory& trajectory, const Co
     f.d_dot = dv[1];
     f.d_ddot = dv[2];
     if (reference == nullptr || reference->empty()) {
-      check.fail("Cartesian conversion at t = " + std::to_string(t), 0, -1, 0.0);
+      char what[kTextSize];
+      std::snprintf(what, sizeof what, "Cartesian conversion at t = %f", t);
+      check.fail(what, 0, -1, 0.0);
       return check.report;
     }
     const ReferencePoint r = reference->at(f.s);
     const double one_minus_kd = 1.0 - r.kappa * f.d;
     if (!(one_minus_kd > 0.0)) {
-      check.fail("Cartesian conversion at t = " + std::to_string(t), 0, -1, 0.0);
+      char what[kTextSize];
+      std::snprintf(what, sizeof what, "Cartesian conversion at t = %f", t);
+      check.fail(what, 0, -1, 0.0);
       return check.report;
     }
     const double speed_sq =
@@ -378,7 +424,9 @@ VerificationReport verify_trajectory_fast(const Trajectory& trajectory, const Co
       curvature = reference->to_cartesian(f)->curvature;
     }
     if (std::abs(curvature) > limit) {
-      check.fail("curvature " + std::to_string(curvature) + " at t = " + std::to_string(t),
+      char what[kTextSize];
+      std::snprintf(what, sizeof what, "curvature %f at t = %f", curvature, t);
+      check.fail(what,
                  trajectory.s().segment_at(t), -1, std::abs(curvature) - params.curvature_max);
       return check.report;
     }
@@ -387,8 +435,10 @@ VerificationReport verify_trajectory_fast(const Trajectory& trajectory, const Co
   const double hit =
       first_collision_time_fast(trajectory, scene, params.verification_dt, &agent, ws);
   if (hit >= 0.0) {
-    check.fail("collision with agent id " + std::to_string(scene.agents[agent].id) +
-                   " at t = " + std::to_string(hit),
+    char what[kTextSize];
+    std::snprintf(what, sizeof what, "collision with agent id %d at t = %f",
+                  scene.agents[agent].id, hit);
+    check.fail(what,
                trajectory.s().segment_at(hit), -1, 0.0);
   }
   return check.report;
