@@ -1,22 +1,37 @@
-// Heap allocations of the planning loop, counted by replacing the global operator new (this
-// test is its own executable for that reason: tests/alloc/CMakeLists.txt).
+// Heap allocations of the planning loop, counted by replacing the global operator new and
+// interposing malloc (this test is its own executable for that reason:
+// tests/alloc/CMakeLists.txt). Each allocation is attributed by the functions on its call
+// stack: the QP solver (src/qp/active_set.cpp, clp_backend.cpp, the CLP libraries), the rest of
+// src/qp (axis limits, QP assembly), or everything else.
 //
 // What is checked:
+//  - the counter counts and attributes (sanity test: deliberate allocations, a by-value axis
+//    limits call, the first solve of a new solver);
 //  - the planner's fast stages (axis QP builder, axis limits, the active-set solve into a kept
-//    QpSolution, curve cache, verification) do not allocate once their workspaces have grown
-//    (strict: zero);
-//  - a whole planning cycle into a kept PlanResult in steady state (second pass over a corpus)
-//    allocates only inside the stages that return by value, for its attempts' trajectories and
-//    in the solver's first solves of new structures;
-//    the test prints the counts (docs/performance.md, "Allocations").
+//    QpSolution, curve cache, verification) do not allocate once their workspaces have grown;
+//  - the steady state of a real planning loop: the consecutive planning inputs of closed-loop
+//    runs (bench/corpus.hpp, the asvp_eval runner) planned into one kept PlanResult. Storage
+//    grows only to sizes no earlier cycle needed; once every size has been seen, no cycle
+//    allocates outside src/qp. The first pass's growth and the QP code's shares are printed;
+//  - the same on a second pass over unrelated snapshots.
+// The counts are printed (docs/performance.md, "Allocations").
 
 #include <gtest/gtest.h>
 
+#include <dlfcn.h>
+#include <execinfo.h>
+#include <link.h>
+
+#include <algorithm>
 #include <atomic>
+#include <cstdint>
+#include <initializer_list>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "asvp/planner.hpp"
@@ -25,27 +40,179 @@
 #include "planner/fast_verification.hpp"
 #include "qp/axis_qp_builder.hpp"
 #include "scenes.hpp"
+#ifdef ASVP_ALLOC_CLOSED_LOOP
+#include "corpus.hpp"
+#endif
 
 namespace {
 
-std::atomic<long> g_allocations{0};
+std::atomic<long> g_allocations{0};      // every allocation while counting
+std::atomic<long> g_solver_allocations{0};  // with a function of the QP solver on the stack
+std::atomic<long> g_qp_other_allocations{0};  // with another function of src/qp on the stack
 std::atomic<bool> g_counting{false};
+thread_local bool t_in_hook = false;  // the stack walk itself must not be classified
+// Print the call stack of every allocation outside src/qp (diagnosis: see the closed-loop test).
+bool g_trace = false;
 
-void note_allocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+// ------------------------------------------------------------------ who allocated
+// An allocation is the QP code's (src/qp: the solver, or the axis limits and QP assembly) when
+// a function of it is on the call stack. The functions and their extents come from the
+// executable's own symbol table (local functions of an object follow its FILE entry, so the
+// static functions of src/qp/*.cpp are found too) and from the loaded CLP libraries.
+
+enum class Owner : int { kOutsideQp = 0, kQpSolver = 1, kQpOther = 2 };
+
+struct CodeRange {
+  std::uintptr_t begin = 0;
+  std::uintptr_t end = 0;
+  Owner owner = Owner::kOutsideQp;
+};
+
+// Sorted by begin.
+std::vector<CodeRange> g_qp_code;
+
+bool contains_any(const char* text, std::initializer_list<const char*> keys) {
+  for (const char* key : keys) {
+    if (std::strstr(text, key) != nullptr) return true;
+  }
+  return false;
 }
 
-/// Allocations made while alive.
+// Global functions of src/qp by their mangled names.
+Owner global_owner(const char* name) {
+  if (contains_any(name, {"ActiveSetSolver", "ClpSolver", "QpSolver", "make_active_set_solver",
+                          "make_clp_solver", "make_qp_solver"})) {
+    return Owner::kQpSolver;
+  }
+  if (contains_any(name, {"9QpProblem", "axis_limits", "build_axis_qp", "corridor_knots",
+                          "AxisQpBuilder"})) {
+    return Owner::kQpOther;
+  }
+  return Owner::kOutsideQp;
+}
+
+// Static functions by the file they come from.
+Owner file_owner(const char* file) {
+  if (contains_any(file, {"active_set.cpp", "clp_backend.cpp"})) return Owner::kQpSolver;
+  if (contains_any(file, {"qp_problem.cpp", "trajectory_qp.cpp"})) return Owner::kQpOther;
+  return Owner::kOutsideQp;
+}
+
+std::uintptr_t g_load_base = 0;
+
+int note_library(dl_phdr_info* info, std::size_t, void*) {
+  const char* name = info->dlpi_name;
+  if (name == nullptr || name[0] == '\0') {
+    if (g_load_base == 0) g_load_base = info->dlpi_addr;  // the executable comes first
+    return 0;
+  }
+  if (!contains_any(name, {"libClp", "libCoinUtils", "libOsi"})) return 0;
+  for (int k = 0; k < info->dlpi_phnum; ++k) {
+    const ElfW(Phdr)& ph = info->dlpi_phdr[k];
+    if (ph.p_type != PT_LOAD || (ph.p_flags & PF_X) == 0) continue;
+    const std::uintptr_t begin = info->dlpi_addr + ph.p_vaddr;
+    g_qp_code.push_back({begin, begin + ph.p_memsz, Owner::kQpSolver});
+  }
+  return 0;
+}
+
+// Reads the QP code's extents; false when the symbol table cannot be read.
+bool load_qp_code() {
+  dl_iterate_phdr(note_library, nullptr);
+  std::FILE* f = std::fopen("/proc/self/exe", "rb");
+  if (f == nullptr) return false;
+  std::vector<char> image;
+  char chunk[65536];
+  for (std::size_t n; (n = std::fread(chunk, 1, sizeof chunk, f)) > 0;) image.insert(image.end(), chunk, chunk + n);
+  std::fclose(f);
+  if (image.size() < sizeof(ElfW(Ehdr))) return false;
+  const auto* eh = reinterpret_cast<const ElfW(Ehdr)*>(image.data());
+  const auto* sections = reinterpret_cast<const ElfW(Shdr)*>(image.data() + eh->e_shoff);
+  bool found = false;
+  for (int k = 0; k < eh->e_shnum; ++k) {
+    if (sections[k].sh_type != SHT_SYMTAB) continue;
+    const ElfW(Shdr)& strtab = sections[sections[k].sh_link];
+    const char* names = image.data() + strtab.sh_offset;
+    const auto* symbols = reinterpret_cast<const ElfW(Sym)*>(image.data() + sections[k].sh_offset);
+    const std::size_t count = sections[k].sh_size / sizeof(ElfW(Sym));
+    Owner file = Owner::kOutsideQp;
+    for (std::size_t i = 0; i < count; ++i) {
+      const ElfW(Sym)& sym = symbols[i];
+      const char* name = names + sym.st_name;
+      if (ELF64_ST_TYPE(sym.st_info) == STT_FILE) {
+        file = file_owner(name);
+        continue;
+      }
+      if (ELF64_ST_TYPE(sym.st_info) != STT_FUNC || sym.st_size == 0 || sym.st_value == 0) continue;
+      const Owner owner =
+          ELF64_ST_BIND(sym.st_info) == STB_LOCAL ? file : global_owner(name);
+      if (owner == Owner::kOutsideQp) continue;
+      const std::uintptr_t begin = g_load_base + sym.st_value;
+      g_qp_code.push_back({begin, begin + sym.st_size, owner});
+      found = true;
+    }
+  }
+  std::sort(g_qp_code.begin(), g_qp_code.end(),
+            [](const CodeRange& a, const CodeRange& b) { return a.begin < b.begin; });
+  return found;
+}
+
+// The QP code whose function is innermost on the call stack, if any.
+Owner owner_of_stack() {
+  void* frames[64];
+  const int n = backtrace(frames, 64);
+  for (int i = 1; i < n; ++i) {
+    // A return address may be one past its function's end (a call as the last instruction).
+    const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(frames[i]) - 1;
+    auto it = std::upper_bound(g_qp_code.begin(), g_qp_code.end(), address,
+                               [](std::uintptr_t a, const CodeRange& r) { return a < r.begin; });
+    if (it == g_qp_code.begin()) continue;
+    --it;
+    if (address < it->end) return it->owner;
+  }
+  return Owner::kOutsideQp;
+}
+
+void note_allocation() {
+  if (!g_counting.load(std::memory_order_relaxed) || t_in_hook) return;
+  t_in_hook = true;
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const Owner owner = owner_of_stack();
+  if (owner == Owner::kQpSolver) {
+    g_solver_allocations.fetch_add(1, std::memory_order_relaxed);
+  } else if (owner == Owner::kQpOther) {
+    g_qp_other_allocations.fetch_add(1, std::memory_order_relaxed);
+  } else if (g_trace) {
+    void* frames[32];
+    const int n = backtrace(frames, 32);
+    backtrace_symbols_fd(frames, n, 2);
+    std::fputs("----\n", stderr);
+  }
+  t_in_hook = false;
+}
+
+/// Allocations made while alive: all of them, the QP solver's, the rest of src/qp's, the rest.
 class Count {
 public:
-  Count() : start_(g_allocations.load()) { g_counting = true; }
+  Count()
+      : start_(g_allocations.load()),
+        solver_start_(g_solver_allocations.load()),
+        qp_other_start_(g_qp_other_allocations.load()) {
+    g_counting = true;
+  }
   ~Count() { g_counting = false; }
   Count(const Count&) = delete;
   Count& operator=(const Count&) = delete;
   [[nodiscard]] long value() const { return g_allocations.load() - start_; }
+  [[nodiscard]] long solver() const { return g_solver_allocations.load() - solver_start_; }
+  [[nodiscard]] long qp_other() const { return g_qp_other_allocations.load() - qp_other_start_; }
+  /// Outside src/qp.
+  [[nodiscard]] long other() const { return value() - solver() - qp_other(); }
 
 private:
   long start_;
+  long solver_start_;
+  long qp_other_start_;
 };
 
 }  // namespace
@@ -108,7 +275,15 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::f
 namespace asvp {
 namespace {
 
-// Closed-loop-like traffic: 4 lanes, 10-40 agents within +-95 m, ego between 8 and 20 m/s.
+// backtrace() loads the unwinder on its first call (which allocates): before any counting.
+const bool g_unwinder_loaded = [] {
+  void* frames[4];
+  return backtrace(frames, 4) > 0;
+}();
+const bool g_qp_code_loaded = load_qp_code();
+
+// Closed-loop-like traffic: 4 lanes, 10-40 agents within +-95 m, ego between 8 and 20 m/s,
+// unrelated to each other.
 std::vector<PlanningInput> corpus() {
   std::vector<PlanningInput> inputs;
   std::mt19937_64 rng(5);
@@ -126,6 +301,55 @@ std::vector<PlanningInput> corpus() {
     inputs.push_back(std::move(in));
   }
   return inputs;
+}
+
+TEST(Allocation, CounterCountsAndTellsTheSolverFromTheRest) {
+  ASSERT_TRUE(g_unwinder_loaded);
+  ASSERT_TRUE(g_qp_code_loaded) << "no symbol table: the QP code's allocations cannot be told apart";
+  long all = 0, in_solver = 0;
+  {
+    Count count;
+    void* volatile p = std::malloc(64);
+    std::free(p);
+    auto* v = new std::vector<int>(100, 1);  // the vector and its elements
+    volatile int sink = (*v)[99];
+    (void)sink;
+    delete v;
+    all = count.value();
+    in_solver = count.solver();
+  }
+  EXPECT_EQ(all, 3);
+  EXPECT_EQ(in_solver, 0) << "an allocation of the test taken for the solver's";
+  // A new solver's solve returns a new solution: at least its x is allocated by the solver.
+  const PlannerParams params;
+  const PlanResult r = Planner(params).plan(corpus().front());
+  ASSERT_TRUE(r.ok());
+  const Corridor& corridor = r.candidates[static_cast<int>(r.behavior)].corridor;
+  const std::vector<double> knots = corridor_knots(corridor);
+  const AxisState d0{r.scene.ego.d, r.scene.ego.d_dot, r.scene.ego.d_ddot};
+  std::vector<SegmentLimits> limits;
+  {
+    // The axis limits by value: src/qp, not the solver.
+    Count count;
+    limits = axis_limits(Axis::kD, knots, d0.velocity, d0.accel, params);
+    const long qp_other = count.qp_other(), solver = count.solver(), other = count.other();
+    EXPECT_GE(qp_other, 1) << "the allocations of src/qp were not recognised";
+    EXPECT_EQ(solver, 0);
+    EXPECT_EQ(other, 0);
+  }
+  const QpProblem q = build_axis_qp(Axis::kD, corridor, d0, limits, params);
+  auto solver = make_qp_solver(params.qp_backend);
+  QpSolution x;
+  long in_qp_solver = 0, elsewhere = 0;
+  {
+    Count count;
+    x = solver->solve(q);
+    in_qp_solver = count.solver();
+    elsewhere = count.other() + count.qp_other();
+  }
+  EXPECT_EQ(x.status, QpStatus::kSolved);
+  EXPECT_GE(in_qp_solver, 1) << "the solver's allocations were not recognised";
+  EXPECT_EQ(elsewhere, 0);
 }
 
 TEST(Allocation, FastStagesDoNotAllocateOnceWarm) {
@@ -154,7 +378,7 @@ TEST(Allocation, FastStagesDoNotAllocateOnceWarm) {
         detail::axis_limits_into(Axis::kD, knots, d0.velocity, d0.accel, params, d_limits);
         const QpProblem& q = builder.build(Axis::kD, cand.corridor, d0, d_limits, params);
         EXPECT_EQ(solver->solve_into(q, solution), QpStatus::kSolved);
-        const VerificationReport report = detail::verify_trajectory_fast(
+        const VerificationReport& report = detail::verify_trajectory_fast(
             r.trajectory, cand.corridor, scene.ego, s_limits, d_limits, scene, params, ws);
         EXPECT_EQ(q.variables(), 6 * static_cast<int>(cand.corridor.segments.size()));
         EXPECT_TRUE(report.ok) << report.reason;
@@ -169,57 +393,114 @@ TEST(Allocation, FastStagesDoNotAllocateOnceWarm) {
   EXPECT_GT(checked, 40);
 }
 
-// A whole cycle into a kept PlanResult (Planner::plan(input, out)), second pass over the
-// corpus. What it may still allocate: inside the stages that return their results by value
-// (generate_voxels, build_voxel_graph, search_sequences, build_corridor -- counted here by
-// calling them on the same scene), the four vectors of each attempt's trajectory (two knot
-// vectors and two control-point vectors: PiecewiseBezier takes them by value), the solver's
-// first solves of a structure it does not keep, and the messages of failed attempts.
-// Everything else (scene, reference lines, result, strings of the success path, solver and
-// verification workspaces) reuses its storage.
-TEST(Allocation, SteadyStateCycleAllocatesOnlyInTheStagesThatReturnByValue) {
+#ifdef ASVP_ALLOC_CLOSED_LOOP
+// The steady state of a real planning loop: the consecutive planning inputs of closed-loop runs
+// of the paper's scenario (4 lanes, 50 vehicles, 5 Hz, one simulated minute at each of the
+// densities 0.5 / 1.0 / 1.5) as the runner hands them to the planner, planned into one kept
+// PlanResult by one planner, twice over. Storage grows only when a cycle needs more than any
+// cycle before it (more agents, voxels in a layer, edges of a voxel): the first pass shows how
+// often that happens after the first cycle (printed); in the second pass every size has been
+// seen, and no cycle may allocate outside src/qp. The QP code's shares are printed.
+TEST(Allocation, ClosedLoopCyclesAllocateNothingOutsideTheQpCodeOnceGrown) {
+  bench::CorpusOptions options;
+  options.keep_every = 1;  // every cycle: consecutive planning inputs
+  options.us101 = false;
+  std::vector<PlanningInput> inputs;
+  for (double density : options.densities) {
+    for (bench::CorpusItem& item : bench::closed_loop_items(density, options)) {
+      inputs.push_back(std::move(item.input));
+    }
+  }
+  ASSERT_GT(inputs.size(), 600u);
+
+  const PlannerParams params;
+  Planner planner(params);
+  PlanResult out;
+  struct Totals {
+    long other = 0, solver = 0, qp_other = 0, cycles_growing = 0, qps = 0, successes = 0;
+  };
+  Totals first_cycle, passes[2];
+  for (int pass = 0; pass < 2; ++pass) {
+    Totals& totals = passes[pass];
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      long other = 0, solver = 0, qp_other = 0;
+      // ASVP_ALLOC_TRACE=<pass> prints where cycles after the first allocate outside src/qp
+      // (frames without a name: addr2line -f -C -e asvp_alloc_tests <offset>).
+      const char* trace = std::getenv("ASVP_ALLOC_TRACE");
+      g_trace = trace != nullptr && pass == std::atoi(trace) && i > 0;
+      {
+        Count count;
+        planner.plan(inputs[i], out);
+        other = count.other();
+        solver = count.solver();
+        qp_other = count.qp_other();
+      }
+      g_trace = false;
+      if (pass == 0 && i == 0) {
+        first_cycle = {other, solver, qp_other, 1, out.qps_solved, out.ok() ? 1 : 0};
+        continue;
+      }
+      if (pass == 1) {
+        EXPECT_EQ(other, 0) << "cycle " << i << " allocated outside src/qp (status "
+                            << to_string(out.status) << ", " << out.message << ")";
+      }
+      totals.other += other;
+      totals.solver += solver;
+      totals.qp_other += qp_other;
+      totals.cycles_growing += other > 0 ? 1 : 0;
+      totals.qps += out.qps_solved;
+      totals.successes += out.ok() ? 1 : 0;
+    }
+  }
+  const auto per_cycle = [](long v, std::size_t n) { return static_cast<double>(v) / static_cast<double>(n); };
+  const std::size_t n = inputs.size();
+  std::printf("closed loop, %zu consecutive cycles: first cycle %ld allocations outside src/qp, "
+              "%ld in the QP solver, %ld in the rest of src/qp\n",
+              n, first_cycle.other, first_cycle.solver, first_cycle.qp_other);
+  std::printf("  first pass, cycles 2..%zu: %ld outside src/qp (growth, in %ld cycles), "
+              "per cycle %.2f in the QP solver, %.2f in the rest of src/qp\n",
+              n, passes[0].other, passes[0].cycles_growing, per_cycle(passes[0].solver, n - 1),
+              per_cycle(passes[0].qp_other, n - 1));
+  std::printf("  second pass: %ld outside src/qp; per cycle %.2f in the QP solver (%ld in all), "
+              "%.2f in the rest of src/qp (axis limits, QP assembly); %.1f QP solves per cycle\n",
+              passes[1].other, per_cycle(passes[1].solver, n), passes[1].solver,
+              per_cycle(passes[1].qp_other, n), per_cycle(passes[1].qps, n));
+  EXPECT_EQ(passes[1].other, 0);
+  // Growth, not a per-cycle allocation, in the first pass: a new allocation in every cycle
+  // would show up as about one per cycle.
+  EXPECT_LT(passes[0].cycles_growing, static_cast<long>(n / 10));
+  EXPECT_GT(passes[1].successes, static_cast<long>(n * 9 / 10));
+}
+#endif
+
+// A second pass over unrelated snapshots (each a new traffic situation) into one kept result:
+// the first pass has grown every workspace to what the corpus needs, so nothing outside the
+// solver allocates in the second. The solver keeps a bounded number of problem structures and
+// this corpus has more patterns of bounds than it keeps: its share is printed.
+TEST(Allocation, SecondPassOverUnrelatedSnapshotsAllocatesNothingOutsideTheSolver) {
   const PlannerParams params;
   Planner planner(params);
   const auto inputs = corpus();
   PlanResult out;
   for (const PlanningInput& in : inputs) planner.plan(in, out);  // warm-up pass
 
-  long in_plan = 0, in_stages = 0, qps = 0, successes = 0;
-  const std::vector<double> knots = params.effective_knots();
+  long other = 0, solver = 0, qp_other = 0, qps = 0, successes = 0;
   for (const PlanningInput& in : inputs) {
-    {
-      Count count;
-      planner.plan(in, out);
-      in_plan += count.value();
-    }
+    Count count;
+    planner.plan(in, out);
+    other += count.other();
+    solver += count.solver();
+    qp_other += count.qp_other();
     qps += out.qps_solved;
     successes += out.ok() ? 1 : 0;
-    const SceneBuild built = build_scene(in, params);
-    ASSERT_EQ(built.status, Status::kSuccess);
-    Count count;
-    const VoxelSet voxels = generate_voxels(built.scene, knots, params);
-    const VoxelGraph graph = build_voxel_graph(voxels, built.scene, params);
-    const auto sequences = search_sequences(voxels, graph);
-    for (int b = 0; b < 3; ++b) {
-      if (sequences[b] && built.scene.lanes[static_cast<int>(target_lane(static_cast<Behavior>(b)))].exists) {
-        (void)build_corridor(voxels, *sequences[b], built.scene, params);
-      }
-    }
-    in_stages += count.value();
   }
   const double cycles = static_cast<double>(inputs.size());
-  auto per_cycle = [cycles](long v) { return static_cast<double>(v) / cycles; };
-  std::printf("steady state, per cycle: %.1f allocations in plan(input, out), %.1f of them inside "
-              "the stages returning by value, %.1f other; %.1f QP solves\n",
-              per_cycle(in_plan), per_cycle(in_stages), per_cycle(in_plan - in_stages),
-              per_cycle(qps));
+  std::printf("unrelated snapshots, second pass, per cycle: %.2f allocations outside src/qp, "
+              "%.2f in the QP solver, %.2f in the rest of src/qp; %.1f QP solves\n",
+              static_cast<double>(other) / cycles, static_cast<double>(solver) / cycles,
+              static_cast<double>(qp_other) / cycles, static_cast<double>(qps) / cycles);
   EXPECT_GT(successes, 60);
-  // The rest (45 per cycle on this corpus, docs/performance.md "Allocations"): the four vectors
-  // of each attempt's trajectory, the solver's first solves of a structure it has not kept
-  // (this corpus of unrelated snapshots has more bound patterns than the solver keeps), the
-  // messages of failed attempts. Bounded so that a new per-agent or per-sample allocation in
-  // the loop (10 to 40 agents here) shows up.
-  EXPECT_LE(per_cycle(in_plan - in_stages), 50.0);
+  EXPECT_EQ(other, 0);
 }
 
 }  // namespace
