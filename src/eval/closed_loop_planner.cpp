@@ -19,6 +19,9 @@ struct PlannerController::Impl {
   double feedforward_time;
   double duration;
   std::optional<Road> road;
+  // Kept between cycles so that their storage is reused (the road is set once).
+  PlanningInput input;
+  PlanResult result;
 
   Impl(PlannerParams p, const ClosedLoopConfig& config)
       : params(p),
@@ -50,14 +53,15 @@ sim::EgoCommand PlannerController::plan(const sim::SimSnapshot& snapshot, CycleR
     const double x = snapshot.ego.state.x;
     im.road = Road::straight(snapshot.lanes, snapshot.lane_width, x - 1000.0,
                              x + 2.0 * snapshot.speed_limit * im.duration + 2000.0);
+    im.input.road = *im.road;
   }
 
-  PlanningInput input;
-  input.road = *im.road;
+  PlanningInput& input = im.input;
   const sim::VehicleState& e = snapshot.ego.state;
   // The planner's state is the centre's motion: its heading is the course (heading + slip).
   input.ego.cartesian = CartesianState{e.x, e.y, sim::course(e), e.speed, e.accel, e.curvature};
   input.ego.lane = -1;
+  input.agents.clear();
   input.agents.reserve(snapshot.agents.size());
   for (const sim::PerceivedVehicle& a : snapshot.agents) {
     Agent agent;
@@ -72,7 +76,8 @@ sim::EgoCommand PlannerController::plan(const sim::SimSnapshot& snapshot, CycleR
     input.agents.push_back(agent);
   }
 
-  const PlanResult result = im.planner.plan(input);
+  im.planner.plan(input, im.result);
+  const PlanResult& result = im.result;
 
   record.status = static_cast<int>(result.status);
   record.status_name = to_string(result.status);

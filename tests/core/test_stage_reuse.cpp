@@ -263,10 +263,11 @@ TEST(StageReuse, IntoFormsIgnoreWhatTheOutputsHeld) {
     VoxelGraph graph;
     VoxelGraphWorkspace graph_ws;
     build_voxel_graph_into(voxels, big.scene, params, graph, graph_ws);
-    graph.root = 12345;
     std::array<std::optional<VoxelSequence>, 3> sequences;
     SequenceWorkspace sequence_ws;
     search_sequences_into(voxels, graph, sequences, sequence_ws);
+    graph.root = 12345;
+    if (graph.parents.size() > 1 && !graph.parents[1].empty()) graph.parents[1][0].push_back({99, -1.0});
     for (auto& s : sequences) {
       if (!s) s.emplace();
       s->switch_layer = 99;
