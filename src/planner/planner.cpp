@@ -546,7 +546,6 @@ void reset_candidate(Candidate& cand, Behavior behavior) {
   cand.behavior = behavior;
   cand.failure = CandidateFailure::kNotAttempted;
   cand.reason.clear();
-  reserve_text(cand.reason, kReasonCapacity);
   cand.layers_used = 0;
   cand.tail_removals = 0;
   cand.qps_solved = 0;
@@ -576,16 +575,11 @@ void clear_candidate_output(Candidate& cand, VoxelSequence& spare) {
   cand.trajectory.clear();
 }
 
-
 void append_int(std::string& out, int value) {
   char buffer[16];
   const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
   out.append(buffer, end);
 }
-
-}  // namespace
-
-namespace {
 
 // The parts of a result the candidate loop did not produce, as plan() into a fresh result
 // leaves them (used where a cycle ends early). The storage of sequences, voxels and graph is
@@ -612,7 +606,6 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
   // scene) by assignments that reuse their storage.
   result.status = Status::kInternalError;
   result.message.clear();
-  reserve_text(result.message, kMessageCapacity);
   result.fallback = false;
   result.behavior = Behavior::kKeep;
   result.target_lane = -1;
@@ -623,15 +616,6 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
   const auto clear_output = [&] {
     clear_planning_output(result, ws.spare_sequences, ws.voxels, ws.graph);
   };
-  if (workspace_->param_error) {
-    clear_output();
-    result.scene = Scene{};
-    result.trajectory.clear();
-    result.status = Status::kInvalidParams;
-    result.message = workspace_->param_error->message;
-    result.timing.total_us = micros_since(t_start);
-    return;
-  }
   const PlannerParams& params = params_;
   std::shared_ptr<const ReferenceLine> reference;
   int ego_lane = -1;
@@ -663,6 +647,18 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
     }
   };
   try {
+    // Reserving may throw (memory exhaustion): inside the try, like every other allocation.
+    reserve_text(result.message, kMessageCapacity);
+    for (Candidate& cand : result.candidates) reserve_text(cand.reason, kReasonCapacity);
+    if (workspace_->param_error) {
+      clear_output();
+      result.scene = Scene{};
+      result.trajectory.clear();
+      result.status = Status::kInvalidParams;
+      result.message = workspace_->param_error->message;
+      result.timing.total_us = micros_since(t_start);
+      return;
+    }
     auto t = Clock::now();
     SceneBuild& built = workspace_->built;
     detail::build_scene_into(input, params, built, result.scene, workspace_->scene_cache);
