@@ -69,7 +69,8 @@ struct VoxelGraphWorkspace {
 /// bit for bit whatever `out` held, and the storage of out.parents is reused at every level
 /// (layers, voxels, edge lists): each edge list reserves as many edges as its layer's
 /// predecessor has voxels (the most it can get), so there is no allocation once `out` and
-/// `workspace` have seen as many layers and voxels per layer.
+/// `workspace` have seen as many layers and voxels per layer. Costs as in edge_cost().
+/// @pre `voxels` as generate_voxels() / generate_voxels_into() return them for `scene`.
 void build_voxel_graph_into(const VoxelSet& voxels, const Scene& scene,
                             const PlannerParams& params, VoxelGraph& out,
                             VoxelGraphWorkspace& workspace);
@@ -103,6 +104,7 @@ struct SequenceWorkspace {
 /// search_sequences(voxels, graph) bit for bit whatever `out` held, and each sequence's voxel
 /// vector is reused (parked in `workspace` while its behaviour has none): no allocation once
 /// `out` and `workspace` have seen as many layers and voxels per layer.
+/// @pre `graph` built from `voxels` (build_voxel_graph() / build_voxel_graph_into()).
 void search_sequences_into(const VoxelSet& voxels, const VoxelGraph& graph,
                            std::array<std::optional<VoxelSequence>, 3>& out,
                            SequenceWorkspace& workspace);
