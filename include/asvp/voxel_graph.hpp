@@ -67,8 +67,8 @@ struct VoxelGraphWorkspace {
 
 /// build_voxel_graph() into `out`: the result equals build_voxel_graph(voxels, scene, params)
 /// bit for bit whatever `out` held, and the storage of out.parents is reused at every level
-/// (layers, voxels, edge lists): each edge list reserves as many edges as its layer's
-/// predecessor has voxels (the most it can get), so there is no allocation once `out` and
+/// (layers, voxels, edge lists): each edge list reserves room for at least as many edges as its
+/// layer's predecessor has voxels (the most it can get), so there is no allocation once `out` and
 /// `workspace` have seen as many layers and voxels per layer. Costs as in edge_cost().
 /// @pre `voxels` as generate_voxels() / generate_voxels_into() return them for `scene`.
 void build_voxel_graph_into(const VoxelSet& voxels, const Scene& scene,

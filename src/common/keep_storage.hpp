@@ -3,6 +3,7 @@
 /// Internal: resizing vectors of vectors without giving their inner storage back, for the
 /// stages' output-reusing forms (docs/performance.md, "Allocations").
 
+#include <bit>
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -34,6 +35,14 @@ void resize_keeping(std::vector<T>& v, std::size_t n, std::vector<T>& spare) {
   // spare list would grow whenever a cycle is smaller relative to the largest seen so far).
   const std::size_t total = v.size() + spare.size();
   if (spare.capacity() < total) spare.reserve(total);
+}
+
+/// Makes room for `n` elements, growing the capacity to the next power of two: storage sized
+/// by the traffic (agents, voxels per layer) then grows in a few steps, not at every new
+/// maximum.
+template <class T>
+void reserve_rounded(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(std::bit_ceil(n));
 }
 
 }  // namespace asvp::detail

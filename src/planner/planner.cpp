@@ -268,11 +268,12 @@ void build_scene_into(const PlanningInput& input, const PlannerParams& params, S
   for (std::size_t i = 0; i < input.agents.size(); ++i) by_id.emplace_back(input.agents[i].id, i);
   std::sort(by_id.begin(), by_id.end());
   std::vector<char>& repeats = cache.repeats;
+  detail::reserve_rounded(repeats, input.agents.size());
   repeats.assign(input.agents.size(), 0);
   for (std::size_t k = 1; k < by_id.size(); ++k) {
     if (by_id[k].first == by_id[k - 1].first) repeats[by_id[k].second] = 1;
   }
-  scene.agents.reserve(input.agents.size());
+  detail::reserve_rounded(scene.agents, input.agents.size());
   const OrientedBox ego_box{ego_pose.x, ego_pose.y, ego_pose.heading, params.ego_length,
                             params.ego_width};
   for (std::size_t i = 0; i < input.agents.size(); ++i) {

@@ -102,7 +102,7 @@ void build_voxel_graph_into(const VoxelSet& voxels, const Scene& scene,
       auto& edges = graph.parents[i][child.index];
       // The most edges a voxel can get: a list that has held them never allocates again,
       // whichever voxel of later cycles lands at this position.
-      edges.reserve(previous.size());
+      detail::reserve_rounded(edges, previous.size());
       for (const Voxel& parent : previous) {
         if (!lane_check(child, parent)) continue;
         if (!intersection_check(child, parent, voxels, scene, params)) continue;
@@ -155,6 +155,8 @@ void search_sequences_into(const VoxelSet& voxels, const VoxelGraph& graph,
   if (best.size() < n) best.resize(n);
   if (via.size() < n) via.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
+    detail::reserve_rounded(best[i], voxels.layers[i].voxels.size());
+    detail::reserve_rounded(via[i], voxels.layers[i].voxels.size());
     best[i].assign(voxels.layers[i].voxels.size(), kInf);
     via[i].assign(voxels.layers[i].voxels.size(), -1);
   }
