@@ -41,6 +41,7 @@ struct OpenLoopOptions {
   double window = 10.0;
   double stride = 1.0;
   std::string tracking = "perfect";
+  std::string log_voxels = "all";
   int threads = 0;
   std::vector<std::string> only;
   bool list = false;
@@ -196,6 +197,7 @@ int run_command(const OpenLoopOptions& o) {
     return kExitBadInput;
   }
   config.tracking = *tracking;
+  config.log_all_voxels = o.log_voxels == "all";
   if (const auto bad = config.validate()) {
     std::fprintf(stderr, "asvp open-loop: %s\n", bad->c_str());
     return kExitBadInput;
@@ -337,6 +339,11 @@ Runner register_open_loop(CLI::App& app) {
   sub->add_option("--stride", o->stride, "Distance of start steps [s]")->capture_default_str();
   sub->add_option("--tracking", o->tracking, "perfect: the ego follows the plan; feedforward: kinematic bicycle")
       ->check(CLI::IsMember({"perfect", "feedforward"}))
+      ->capture_default_str();
+  sub->add_option("--log-voxels", o->log_voxels,
+                  "Voxels in the case files: all (every voxel of each cycle, for asvp view) or chosen "
+                  "(the chosen sequence only, smaller files)")
+      ->check(CLI::IsMember({"all", "chosen"}))
       ->capture_default_str();
   sub->add_option("--threads", o->threads, "Worker threads (0 = all cores)")->capture_default_str();
   sub->add_option("--case", o->only, "Run only these case ids (as in cases.csv), e.g. to replay one case");

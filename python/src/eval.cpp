@@ -94,6 +94,7 @@ void bind_config(py::module_& m) {
       .ASVP_RW(ClosedLoopConfig, violation_tolerance)
       .ASVP_RW(ClosedLoopConfig, settle_band)
       .ASVP_RW(ClosedLoopConfig, episode_log)
+      .ASVP_RW(ClosedLoopConfig, log_all_voxels)
       .def("planner_params", &ClosedLoopConfig::planner_params, doc::eval__ClosedLoopConfig__planner_params)
       .def("sim_config", &ClosedLoopConfig::sim_config, py::arg("seed"), doc::eval__ClosedLoopConfig__sim_config)
       .done(true);

@@ -135,6 +135,9 @@ class PythonPlannerController(ev.CycleController):
 def test_python_controller_reproduces_the_cpp_planner_controller():
     config = short_config(minutes=0.1, vehicles=30)
     config.episode_log = False
+    assert config.log_all_voxels is True
+    config.log_all_voxels = False
+    assert config.log_all_voxels is False
     cpp = ev.run_closed_loop(config, 4)
     controller = PythonPlannerController(config.planner_params(), config)
     py = ev.run_closed_loop(config, 4, controller)

@@ -16,6 +16,7 @@
 #include "asvp/trajectory_qp.hpp"
 #include "asvp/verification.hpp"
 #include "planner/fast_verification.hpp"
+#include "common/keep_storage.hpp"
 #include "qp/axis_qp_builder.hpp"
 
 namespace asvp {
@@ -272,11 +273,12 @@ void build_scene_into(const PlanningInput& input, const PlannerParams& params, S
   for (std::size_t i = 0; i < input.agents.size(); ++i) by_id.emplace_back(input.agents[i].id, i);
   std::sort(by_id.begin(), by_id.end());
   std::vector<char>& repeats = cache.repeats;
+  detail::reserve_rounded(repeats, input.agents.size());
   repeats.assign(input.agents.size(), 0);
   for (std::size_t k = 1; k < by_id.size(); ++k) {
     if (by_id[k].first == by_id[k - 1].first) repeats[by_id[k].second] = 1;
   }
-  scene.agents.reserve(input.agents.size());
+  detail::reserve_rounded(scene.agents, input.agents.size());
   const OrientedBox ego_box{ego_pose.x, ego_pose.y, ego_pose.heading, params.ego_length,
                             params.ego_width};
   for (std::size_t i = 0; i < input.agents.size(); ++i) {
@@ -377,8 +379,24 @@ struct CandidateWorkspace {
   detail::AxisQpBuilder qp;              // the axis QPs (constant matrices kept)
   detail::VerificationWorkspace verification;
   std::vector<double> s_points, d_points;
+  Trajectory attempt;                    // the trajectory being verified
   // Solutions by segment count (solve_into reuses the storage of x when its size matches).
   std::vector<QpSolution> xs, xd;
+};
+
+}  // namespace
+
+namespace {
+
+// Storage of the braking-reserve pass, kept between cycles.
+struct ReserveWorkspace {
+  VoxelSet level_voxels, best_voxels;
+  VoxelGraph level_graph, best_graph;
+  std::array<std::optional<VoxelSequence>, 3> level_sequences;
+  SequenceWorkspace search;
+  Candidate trial, best;
+  VoxelSequence spare_sequence;
+  std::string last_failure;
 };
 
 }  // namespace
@@ -388,11 +406,19 @@ struct Planner::Workspace {
   std::vector<double> knots;
   std::optional<ParamError> param_error;
   CandidateWorkspace candidate;
+  // The stages' scratch storage and outputs (voxels and graph go straight into the result).
+  VoxelWorkspace voxels;
+  VoxelGraphWorkspace graph;
+  SequenceWorkspace sequence_search;
+  std::array<std::optional<VoxelSequence>, 3> sequences;
+  std::array<VoxelSequence, 3> spare_sequences;  // of candidates that have none this cycle
   SceneBuild built;           // build_scene_into()'s status and reference (scene: the result's)
   detail::SceneCache scene_cache;
   // The braking-reserve levels: the params with a_s_max / j_s_max stepped up to
   // emergency_decel / emergency_jerk (empty when the reserve is no harder than a_s_max).
   std::vector<PlannerParams> reserve_levels;
+  ReserveWorkspace reserve;
+  std::string why;  // why the comfort pass failed or was cut short (message of the cycle)
 };
 
 Planner::Planner(PlannerParams params) : params_(std::move(params)), workspace_(new Workspace) {
@@ -446,7 +472,7 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
   auto t_build = Clock::now();
   // The reserve only lends braking: the corridor's targets (front / rear distances kept,
   // expected speeds) stay those of the comfort limits, or the ego would follow closer.
-  ws.full = build_corridor(voxels, seq, scene, comfort != nullptr ? *comfort : params);
+  build_corridor_into(voxels, seq, scene, comfort != nullptr ? *comfort : params, ws.full);
   timing.qp_build_us += micros_since(t_build);
   const Corridor& full = ws.full;
   const int full_len = static_cast<int>(full.segments.size());
@@ -517,16 +543,16 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
         ws.s_points[static_cast<std::size_t>(k)] = xs.x(k) + s_origin;
       }
       ws.d_points.assign(xd.x.data(), xd.x.data() + xd.x.size());
-      Trajectory trajectory(PiecewiseBezier(knots, ws.s_points), PiecewiseBezier(knots, ws.d_points),
-                            reference);
-      const VerificationReport report = detail::verify_trajectory_fast(
+      Trajectory& trajectory = ws.attempt;
+      trajectory.assign(knots, ws.s_points, ws.d_points, reference);
+      const VerificationReport& report = detail::verify_trajectory_fast(
           trajectory, corridor, scene.ego, s_limits, d_limits, scene, params, ws.verification);
       timing.verification_us += micros_since(t_verify);
       if (report.ok) {
         cand.failure = CandidateFailure::kNone;
         cand.reason.clear();
         cand.qp_objective = xs.objective + xd.objective;
-        cand.trajectory = std::move(trajectory);
+        cand.trajectory = trajectory;  // copy into the kept storage
         double cost = 0.0;
         for (int i = 1; i < len; ++i) {
           const Voxel& child = voxels.layers[i].voxels[seq.voxels[i]];
@@ -554,6 +580,16 @@ PlanResult Planner::plan(const PlanningInput& input) {
 
 namespace {
 
+// Room for every message of the planning loop (the longest, of an emergency after three failed
+// candidates, is about 300 characters): reserved once, so that a kept result's strings do not
+// grow with the messages of later cycles.
+constexpr std::size_t kMessageCapacity = 512;
+constexpr std::size_t kReasonCapacity = 256;
+
+void reserve_text(std::string& text, std::size_t capacity) {
+  if (text.capacity() < capacity) text.reserve(capacity);
+}
+
 // A candidate with nothing planned yet (its storage kept: sequence, corridor and trajectory are
 // overwritten or emptied by the candidate loop).
 void reset_candidate(Candidate& cand, Behavior behavior) {
@@ -568,25 +604,47 @@ void reset_candidate(Candidate& cand, Behavior behavior) {
   cand.qp_objective = 0.0;
 }
 
-// The parts of a result the candidate loop did not produce, as plan() into a fresh result
-// leaves them (used where a cycle ends early).
-void clear_planning_output(PlanResult& result) {
-  for (int b = 0; b < 3; ++b) {
-    Candidate& cand = result.candidates[b];
-    reset_candidate(cand, static_cast<Behavior>(b));
-    cand.sequence.reset();
-    cand.corridor = Corridor{};
-    cand.trajectory = Trajectory();
-  }
-  result.voxels = VoxelSet{};
-  result.graph = VoxelGraph{};
-  result.qps_solved = 0;
+// A default-constructed corridor, keeping the segments' storage.
+void clear_corridor(Corridor& corridor) {
+  corridor.behavior = Behavior::kKeep;
+  corridor.segments.clear();
+  corridor.switch_layer = -1;
+}
+
+// An empty candidate sequence; its storage is parked in `spare` (an empty optional has none).
+void clear_sequence(std::optional<VoxelSequence>& sequence, VoxelSequence& spare) {
+  if (!sequence) return;
+  spare = std::move(*sequence);
+  sequence.reset();
+}
+
+// What a candidate without sequence holds, as in a fresh result (storage kept).
+void clear_candidate_output(Candidate& cand, VoxelSequence& spare) {
+  clear_sequence(cand.sequence, spare);
+  clear_corridor(cand.corridor);
+  cand.trajectory.clear();
 }
 
 void append_int(std::string& out, int value) {
   char buffer[16];
   const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
   out.append(buffer, end);
+}
+
+// The parts of a result the candidate loop did not produce, as plan() into a fresh result
+// leaves them (used where a cycle ends early). The storage of sequences, voxels and graph is
+// parked in the workspaces for the next cycle.
+void clear_planning_output(PlanResult& result, std::array<VoxelSequence, 3>& spare_sequences,
+                           VoxelWorkspace& voxels, VoxelGraphWorkspace& graph) {
+  for (int b = 0; b < 3; ++b) {
+    Candidate& cand = result.candidates[b];
+    reset_candidate(cand, static_cast<Behavior>(b));
+    clear_candidate_output(cand, spare_sequences[b]);
+  }
+  detail::resize_keeping(result.voxels.layers, 0, voxels.spare_layers);
+  detail::resize_keeping(result.graph.parents, 0, graph.spare_layers);
+  result.graph.root = -1;
+  result.qps_solved = 0;
 }
 
 }  // namespace
@@ -605,25 +663,20 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
   result.timing = StageTimings{};
   result.qps_solved = 0;
   for (int b = 0; b < 3; ++b) reset_candidate(result.candidates[b], static_cast<Behavior>(b));
-  if (workspace_->param_error) {
-    clear_planning_output(result);
-    result.scene = Scene{};
-    result.trajectory = Trajectory();
-    result.status = Status::kInvalidParams;
-    result.message = workspace_->param_error->message;
-    result.timing.total_us = micros_since(t_start);
-    return;
-  }
+  Workspace& ws = *workspace_;
+  const auto clear_output = [&] {
+    clear_planning_output(result, ws.spare_sequences, ws.voxels, ws.graph);
+  };
   const PlannerParams& params = params_;
   std::shared_ptr<const ReferenceLine> reference;
   int ego_lane = -1;
-  auto emergency = [&](Status status, std::string message) {
+  // The message is the caller's to set (built in result.message's kept storage).
+  auto emergency = [&](Status status) {
     result.status = status;
-    result.message = std::move(message);
-    result.trajectory = Trajectory();
+    result.trajectory.clear();
     if (reference) {
-      result.trajectory =
-          emergency_trajectory(result.scene.ego, reference, workspace_->knots.back(), params);
+      emergency_trajectory_into(result.scene.ego, reference, workspace_->knots.back(), params,
+                                result.trajectory);
       result.fallback = true;
       result.behavior = Behavior::kKeep;
       result.target_lane = ego_lane;
@@ -634,16 +687,29 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
   // before it may be incomplete).
   auto emergency_after_exception = [&](const char* what) {  // nullptr: not a std::exception
     try {
-      clear_planning_output(result);
-      emergency(Status::kInternalError, what != nullptr ? std::string("exception: ") + what
-                                                        : std::string("unknown exception"));
+      clear_output();
+      result.message.assign(what != nullptr ? "exception: " : "unknown exception");
+      if (what != nullptr) result.message.append(what);
+      emergency(Status::kInternalError);
     } catch (...) {
       result.status = Status::kInternalError;
-      result.trajectory = Trajectory();
+      result.trajectory.clear();
       result.fallback = false;
     }
   };
   try {
+    // Reserving may throw (memory exhaustion): inside the try, like every other allocation.
+    reserve_text(result.message, kMessageCapacity);
+    for (Candidate& cand : result.candidates) reserve_text(cand.reason, kReasonCapacity);
+    if (workspace_->param_error) {
+      clear_output();
+      result.scene = Scene{};
+      result.trajectory.clear();
+      result.status = Status::kInvalidParams;
+      result.message = workspace_->param_error->message;
+      result.timing.total_us = micros_since(t_start);
+      return;
+    }
     auto t = Clock::now();
     SceneBuild& built = workspace_->built;
     detail::build_scene_into(input, params, built, result.scene, workspace_->scene_cache);
@@ -653,13 +719,13 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
       ego_lane = built.ego_lane;
     }
     if (built.status != Status::kSuccess) {
-      clear_planning_output(result);
+      clear_output();
+      result.message = built.message;
       if (built.ego_valid) {
-        emergency(built.status, built.message);
+        emergency(built.status);
       } else {
-        result.trajectory = Trajectory();
+        result.trajectory.clear();
         result.status = built.status;
-        result.message = built.message;
       }
       result.timing.total_us = micros_since(t_start);
       return;
@@ -667,11 +733,12 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
     const Scene& scene = result.scene;
 
     t = Clock::now();
-    result.voxels = generate_voxels(scene, workspace_->knots, params);
+    generate_voxels_into(scene, ws.knots, params, result.voxels, ws.voxels);
     result.timing.voxels_us = micros_since(t);
     t = Clock::now();
-    result.graph = build_voxel_graph(result.voxels, scene, params);
-    const auto sequences = search_sequences(result.voxels, result.graph);
+    build_voxel_graph_into(result.voxels, scene, params, result.graph, ws.graph);
+    const auto& sequences = ws.sequences;
+    search_sequences_into(result.voxels, result.graph, ws.sequences, ws.sequence_search);
     result.timing.graph_us = micros_since(t);
 
     const int full_layers = static_cast<int>(result.voxels.layers.size());
@@ -688,20 +755,20 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
           cand.reason.assign(result.graph.root < 0 ? "no layer-0 voxel contains the ego"
                                                    : "no voxel sequence ends in the lane");
         }
-        cand.sequence.reset();
-        cand.corridor = Corridor{};
-        cand.trajectory = Trajectory();
+        clear_candidate_output(cand, ws.spare_sequences[b]);
         continue;
       }
       any_sequence = true;
-      cand.sequence = sequences[b];
+      // Into the kept (or parked) storage.
+      if (!cand.sequence) cand.sequence.emplace(std::move(ws.spare_sequences[b]));
+      *cand.sequence = *sequences[b];
       if (solve_candidate(cand, result.voxels, scene, reference, params, *workspace_->solver,
                           result.timing, workspace_->candidate)) {
         cand.selection_cost = cand.sequence_cost +
                               params.missing_layer_cost * (full_layers - cand.layers_used) +
                               (cand.behavior == Behavior::kKeep ? 0.0 : params.lane_change_penalty);
       } else {
-        cand.trajectory = Trajectory();
+        cand.trajectory.clear();
       }
       result.qps_solved += cand.qps_solved;
     }
@@ -722,11 +789,15 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
         if (chosen < 0 || cand.selection_cost < result.candidates[chosen].selection_cost) chosen = b;
       }
     }
-    std::string why;
+    // "<behaviour>: <failure> (<reason>); ...", into a kept string.
+    std::string& why = workspace_->why;
+    reserve_text(why, kMessageCapacity);
+    why.clear();
     if (chosen < 0) {
       for (const Candidate& cand : result.candidates) {
-        why += std::string(why.empty() ? "" : "; ") + to_string(cand.behavior) + ": " +
-               to_string(cand.failure) + (cand.reason.empty() ? "" : " (" + cand.reason + ")");
+        if (!why.empty()) why.append("; ");
+        why.append(to_string(cand.behavior)).append(": ").append(to_string(cand.failure));
+        if (!cand.reason.empty()) why.append(" (").append(cand.reason).append(")");
       }
     }
     // --- the braking reserve: lane keeping once more with harder braking, in voxels,
@@ -746,65 +817,68 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
     if (keep_or_nothing && comfort_layers < full_layers && params.braking_reserve &&
         !workspace_->reserve_levels.empty()) {
       const auto keep = static_cast<std::size_t>(Behavior::kKeep);
-      Candidate best;
-      VoxelSet best_voxels;
-      VoxelGraph best_graph;
+      // All storage kept in the workspace (reserve cycles allocate nothing once warm); the
+      // better level is swapped into `best_*`, the winner into the result.
+      ReserveWorkspace& rw = workspace_->reserve;
       int best_layers = comfort_layers;
-      std::string last_failure;
+      rw.last_failure.clear();
       for (const PlannerParams& level : workspace_->reserve_levels) {
         t = Clock::now();
-        VoxelSet level_voxels = generate_voxels(scene, workspace_->knots, level);
-        VoxelGraph level_graph = build_voxel_graph(level_voxels, scene, level);
-        const auto level_sequences = search_sequences(level_voxels, level_graph);
+        generate_voxels_into(scene, ws.knots, level, rw.level_voxels, ws.voxels);
+        build_voxel_graph_into(rw.level_voxels, scene, level, rw.level_graph, ws.graph);
+        search_sequences_into(rw.level_voxels, rw.level_graph, rw.level_sequences, rw.search);
         result.timing.voxels_us += micros_since(t);
-        if (!level_sequences[keep] ||
-            static_cast<int>(level_sequences[keep]->voxels.size()) <= best_layers) {
-          continue;
-        }
-        Candidate trial;
+        const auto& level_keep = rw.level_sequences[keep];
+        if (!level_keep || static_cast<int>(level_keep->voxels.size()) <= best_layers) continue;
+        Candidate& trial = rw.trial;
         reset_candidate(trial, Behavior::kKeep);
-        trial.sequence = level_sequences[keep];
-        const bool ok = solve_candidate(trial, level_voxels, scene, reference, level,
+        if (!trial.sequence) trial.sequence.emplace(std::move(rw.spare_sequence));
+        *trial.sequence = *level_keep;
+        const bool ok = solve_candidate(trial, rw.level_voxels, scene, reference, level,
                                         *workspace_->solver, result.timing, workspace_->candidate,
                                         &params);
         result.qps_solved += trial.qps_solved;
         if (ok && trial.layers_used > best_layers) {
           best_layers = trial.layers_used;
-          best = std::move(trial);
-          best_voxels = std::move(level_voxels);
-          best_graph = std::move(level_graph);
+          std::swap(rw.best, trial);
+          std::swap(rw.best_voxels, rw.level_voxels);
+          std::swap(rw.best_graph, rw.level_graph);
           if (best_layers == full_layers) break;
         } else if (!ok) {
-          last_failure = to_string(trial.failure);
-          if (!trial.reason.empty()) last_failure += " (" + trial.reason + ")";
+          rw.last_failure.assign(to_string(trial.failure));
+          if (!trial.reason.empty()) rw.last_failure.append(" (").append(trial.reason).append(")");
         }
       }
       if (best_layers > comfort_layers) {
         if (chosen >= 0) {
-          why = to_string(result.candidates[chosen].behavior);
-          why += " reaches ";
+          why.assign(to_string(result.candidates[chosen].behavior));
+          why.append(" reaches ");
           append_int(why, comfort_layers);
-          why += " of ";
+          why.append(" of ");
           append_int(why, full_layers);
-          why += " layers within the comfort limits";
+          why.append(" layers within the comfort limits");
         }
+        std::swap(result.candidates[keep], rw.best);
         Candidate& cand = result.candidates[keep];
-        cand = std::move(best);
         cand.selection_cost = cand.sequence_cost;
         for (int b = 0; b < 3; ++b) {
-          if (b != static_cast<int>(keep)) result.candidates[b].sequence.reset();
+          // Their sequences index the comfort pass's voxels: parked.
+          if (b != static_cast<int>(keep)) clear_sequence(result.candidates[b].sequence, ws.spare_sequences[b]);
         }
-        result.voxels = std::move(best_voxels);
-        result.graph = std::move(best_graph);
+        // Swaps: the three buffers (result, level, best) rotate, each growing to the largest
+        // input it has held; copies of the nested vectors would reallocate inner storage.
+        std::swap(result.voxels, rw.best_voxels);
+        std::swap(result.graph, rw.best_graph);
         chosen = static_cast<int>(keep);
         result.braking_reserve = true;
-      } else if (chosen < 0 && !last_failure.empty()) {
+      } else if (chosen < 0 && !rw.last_failure.empty()) {
         // The candidates stay the normal pass's (their sequences index its voxels).
-        why += "; braking reserve: keep: " + last_failure;
+        why.append("; braking reserve: keep: ").append(rw.last_failure);
       }
     }
     if (chosen < 0) {
-      emergency(any_sequence ? Status::kAllCandidatesFailed : Status::kNoCorridor, why);
+      result.message.assign(why);
+      emergency(any_sequence ? Status::kAllCandidatesFailed : Status::kNoCorridor);
     } else {
       Candidate& cand = result.candidates[chosen];
       result.status = Status::kSuccess;

@@ -80,6 +80,25 @@ def main():
             doc = json.load(f)
         if not isinstance(doc, dict) or not doc:
             fail("cases/%s is not a JSON object" % name)
+        if doc.get("log_voxels") != "all":
+            fail("cases/%s: log_voxels %r, the default is 'all'" % (name, doc.get("log_voxels")))
+
+    # --log-voxels chosen: the same cases, smaller case files that say so.
+    chosen_dir = a.out + "_chosen"
+    shutil.rmtree(chosen_dir, ignore_errors=True)
+    cmd = [a.asvp, "open-loop", "--data", *paths, "--cases", "1", "--seed", "3", "--threads", "2",
+           "--log-voxels", "chosen", "--out", chosen_dir]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    if p.returncode != 0:
+        fail("--log-voxels chosen: exit status %d\nstderr:\n%s" % (p.returncode, p.stderr))
+    for name in jsons:
+        path = os.path.join(chosen_dir, "cases", name)
+        with open(path) as f:
+            doc = json.load(f)
+        if doc.get("log_voxels") != "chosen":
+            fail("--log-voxels chosen: cases/%s says %r" % (name, doc.get("log_voxels")))
+        if os.path.getsize(path) >= os.path.getsize(os.path.join(a.out, "cases", name)):
+            fail("--log-voxels chosen: cases/%s is not smaller than with all voxels" % name)
 
     # A preset file next to a built-in name (docs/baselines.md): both rows, on the same cases.
     preset_dir = a.out + "_preset"
