@@ -8,7 +8,8 @@
 // scripts/profile.sh restricts callgrind to, so corpus construction -- which runs the planner
 // in the closed loop -- is not counted). Prints the number of cycles, the mean stage times and a
 // digest (FNV-1a over status, behaviour, QP count and the bits of every control point of every
-// returned trajectory): equal digests = bit-identical results.
+// returned trajectory): equal digests = bit-identical results. The number of axis QPs solved
+// divides callgrind's cost of the solves into a cost per QP.
 
 #include <cstdint>
 #include <cstdio>
@@ -55,7 +56,7 @@ namespace asvp::bench {
 // Not inlined: scripts/profile.sh passes --toggle-collect=asvp::bench::profiled_passes* .
 [[gnu::noinline]] std::uint64_t profiled_passes(Planner& planner,
                                                 const std::vector<CorpusItem>& corpus, int passes,
-                                                StageTimings& sum, long& cycles) {
+                                                StageTimings& sum, long& cycles, long& qps) {
   Digest digest;
   PlanResult r;  // kept across cycles, as a planning loop would (Planner::plan(input, out))
   for (int p = 0; p < passes; ++p) {
@@ -69,6 +70,7 @@ namespace asvp::bench {
       sum.qp_solve_us += r.timing.qp_solve_us;
       sum.verification_us += r.timing.verification_us;
       sum.total_us += r.timing.total_us;
+      qps += r.qps_solved;
       ++cycles;
     }
   }
@@ -116,9 +118,11 @@ int main(int argc, char** argv) {
   for (const bench::CorpusItem& item : corpus) (void)planner.plan(item.input);  // warm-up
   StageTimings sum;
   long cycles = 0;
-  const std::uint64_t digest = bench::profiled_passes(planner, corpus, passes, sum, cycles);
+  long qps = 0;
+  const std::uint64_t digest = bench::profiled_passes(planner, corpus, passes, sum, cycles, qps);
   const double n = cycles > 0 ? static_cast<double>(cycles) : 1.0;
   std::printf("corpus %zu inputs, %ld cycles\n", corpus.size(), cycles);
+  std::printf("axis QPs %ld (%.2f per cycle)\n", qps, static_cast<double>(qps) / n);
   std::printf("mean us: input %.1f voxels %.1f graph %.1f qp_build %.1f qp_solve %.1f "
               "verification %.1f total %.1f\n",
               sum.input_us / n, sum.voxels_us / n, sum.graph_us / n, sum.qp_build_us / n,

@@ -4,6 +4,7 @@
 /// corridor and v / a / jerk inequalities on control points, the five objective terms.
 /// Variables: the 6 position control points of every segment, segment after segment.
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "asvp/corridor.hpp"
@@ -83,6 +84,66 @@ struct AxisState {
 [[nodiscard]] QpProblem build_axis_qp(Axis axis, const Corridor& corridor, const AxisState& initial,
                                       const std::vector<SegmentLimits>& limits,
                                       const PlannerParams& params);
+
+/// The axis QP without its equalities: the C2 continuity and the initial state eliminated by
+/// construction (method-notes 5, performance.md). With the initial state q = (position,
+/// velocity, accel) and the free variables y, the last three control points c_{i,3..5} of every
+/// segment (3 n values, segment after segment), every control point is
+///   x = T y + offset,   offset = T_q q,
+/// with [T_q T] = continuity_elimination_map(durations): segment 1's first three points follow
+/// from q, segment i + 1's from the value, first and second derivative at the end of segment i,
+/// which depend on c_{i,3..5} only. Substituted into build_axis_qp()'s problem:
+///   H_r = T' H T,  g_r = T' (H offset + g),  A_r = A_in T,  bounds shifted by A_in offset.
+/// Two kinds of A_in rows do not become rows of A_r: rows on segment 1's points fixed by q
+/// (their reduced row is exactly 0: c_{1,0..2}, the first two velocity and the first
+/// acceleration point) are checked once against their bounds (`fixed_violation`), and the
+/// first position / velocity / acceleration point of segment i + 1, equal to the last one of
+/// segment i by continuity, is merged into that row (the intersection of both bounds). The
+/// reduced problem has 3 n variables instead of 6 n, no equalities and 18 n - 6 - 3 (n - 1)
+/// rows; its minimiser mapped back is the full problem's minimiser and
+/// objective = reduced objective + objective_offset.
+struct ReducedAxisQp {
+  QpProblem problem;           ///< In y; no equality rows.
+  Eigen::MatrixXd free_map;    ///< T, 6 n x 3 n.
+  Eigen::MatrixXd state_map;   ///< T_q, 6 n x 3.
+  Eigen::VectorXd offset;      ///< T_q q, 6 n (non-zero only on segment 1's first 3 points).
+  double objective_offset = 0.0; ///< 0.5 offset' H offset + g' offset.
+  /// Largest violation of a row fixed by q, and half the overlap of merged bounds that cross
+  /// (those rows get lower = upper = the midpoint); NaN when such a bound or q is not a number.
+  /// solve_axis_qp() reports kInfeasible when it exceeds the solver's feasibility_tolerance.
+  double fixed_violation = 0.0;
+  /// Per row of problem.in_matrix, the rows of the full A_in it stands for: `row_source` and,
+  /// for a merged joint row, `merged_source` (-1 if none). `fixed_rows`: the rows fixed by q.
+  std::vector<int> row_source, merged_source, fixed_rows;
+  bool valid = false;          ///< false: `problem` is the invalid full problem, passed on.
+};
+
+/// The map from (initial state, free points) to every control point of a C2 piecewise quintic
+/// with the given segment durations [s]: a 6 n x (3 + 3 n) matrix; column 0..2 multiply the
+/// initial position [m], velocity [m/s] and acceleration [m/s^2], column 3 + 3 i + k the free
+/// point c_{i,3+k} [m]. Row 6 i + k gives c_{i,k}: rows k = 3..5 are unit rows on segment i's
+/// free points; rows k = 0..2 depend on q (i = 0) or on c_{i-1,3..5} only (so each row has at
+/// most 3 non-zeros, and errors do not accumulate along the segments). The start rows solve
+/// the lower-triangular system "value, first, second derivative of the start = given" and the
+/// end rows are the last rows of derivative_map(0..2, dT), the map every v / a / jerk row of
+/// the QP is built from. Entries grow with the duration ratio dT_{i+1} / dT_i (c_{i+1,2} has
+/// terms in ratio^2): the planner's ratios 0.5..4 give entries below 40.
+/// @pre durations non-empty, every duration finite and > 0 (otherwise a 0 x 0 matrix).
+[[nodiscard]] Eigen::MatrixXd continuity_elimination_map(const std::vector<double>& durations);
+
+/// build_axis_qp()'s problem `full` (for `corridor`, whose segment durations it was built with)
+/// without its equalities, see ReducedAxisQp. The initial state is read from full.eq_rhs(0..2).
+/// A `full` that is not a valid build_axis_qp() problem of the corridor's segment count is
+/// passed on unchanged (valid = false), so that the solver rejects it as before.
+[[nodiscard]] ReducedAxisQp reduce_axis_qp(const QpProblem& full, const Corridor& corridor);
+
+/// Solves the reduced problem and maps the result back: `out` as QpSolver::solve_into() of the
+/// full problem would report it (x the 6 n control points, objective of the full problem,
+/// iterations of the reduced solve); `reduced` receives the solve in y (its storage reused).
+/// kInfeasible without a solve when fixed_violation exceeds solver.feasibility_tolerance,
+/// kInvalidProblem when it is NaN. Deterministic: the same inputs give the same bits.
+QpStatus solve_axis_qp(QpSolver& solver, const ReducedAxisQp& qp, QpSolution& reduced,
+                       QpSolution& out);
 
 /// Knots of a corridor: lt of every segment and ut of the last.
 [[nodiscard]] std::vector<double> corridor_knots(const Corridor& corridor);

@@ -372,6 +372,7 @@ struct CandidateWorkspace {
   std::vector<double> s_points, d_points;
   // Solutions by segment count (solve_into reuses the storage of x when its size matches).
   std::vector<QpSolution> xs, xd;
+  std::vector<QpSolution> ys;            // the reduced QPs' solutions, mapped into xs / xd
 };
 
 }  // namespace
@@ -452,8 +453,8 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
       seg.alpha_s -= s_origin;
       seg.hard_front_limit -= s_origin;
     }
-    const QpProblem& qs = ws.qp.build(Axis::kS, local, s0, s_limits, params);
-    const QpProblem& qd = ws.qp.build(Axis::kD, corridor, d0, d_limits, params);
+    const ReducedAxisQp& qs = ws.qp.build_reduced(Axis::kS, local, s0, s_limits, params);
+    const ReducedAxisQp& qd = ws.qp.build_reduced(Axis::kD, corridor, d0, d_limits, params);
     timing.qp_build_us += micros_since(t_build);
     cand.corridor = corridor;
     cand.layers_used = len;
@@ -463,13 +464,14 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
     if (ws.xs.size() <= static_cast<std::size_t>(len)) {
       ws.xs.resize(static_cast<std::size_t>(len) + 1);
       ws.xd.resize(static_cast<std::size_t>(len) + 1);
+      ws.ys.resize(static_cast<std::size_t>(len) + 1);
     }
     QpSolution& xs = ws.xs[static_cast<std::size_t>(len)];
     QpSolution& xd = ws.xd[static_cast<std::size_t>(len)];
-    (void)solver.solve_into(qs, xs);
+    (void)solve_axis_qp(solver, qs, ws.ys[static_cast<std::size_t>(len)], xs);
     ++cand.qps_solved;
     if (xs.status == QpStatus::kSolved) {
-      (void)solver.solve_into(qd, xd);
+      (void)solve_axis_qp(solver, qd, ws.ys[static_cast<std::size_t>(len)], xd);
       ++cand.qps_solved;
     }
     timing.qp_solve_us += micros_since(t_solve);

@@ -10,6 +10,9 @@
 //    messages), including corrupted trajectories that fail each check;
 //  - the whole planning cycle with a reference cycle composed of the public stage functions
 //    (the planner's algorithm as it was before the fast path), trajectories bit-identical.
+//    Both solve the reduced axis QP (reduce_axis_qp(build_axis_qp(...)), solve_axis_qp): the
+//    full formulation reaches the same optimum along another path, hence other rounding, so it
+//    is compared within tolerances instead (tests/core/test_qp_reduction.cpp).
 
 #include <gtest/gtest.h>
 
@@ -102,6 +105,14 @@ bool same_problem(const QpProblem& a, const QpProblem& b) {
          same_bits(a.in_upper, b.in_upper);
 }
 
+bool same_reduced(const ReducedAxisQp& a, const ReducedAxisQp& b) {
+  return a.valid == b.valid && same_problem(a.problem, b.problem) &&
+         same_bits(a.free_map, b.free_map) && same_bits(a.state_map, b.state_map) &&
+         same_bits(a.offset, b.offset) && same_bits(a.objective_offset, b.objective_offset) &&
+         same_bits(a.fixed_violation, b.fixed_violation) && a.row_source == b.row_source &&
+         a.merged_source == b.merged_source && a.fixed_rows == b.fixed_rows;
+}
+
 bool same_curve(const PiecewiseBezier& a, const PiecewiseBezier& b) {
   return a.knots() == b.knots() && a.control_points().size() == b.control_points().size() &&
          (a.control_points().empty() ||
@@ -152,14 +163,17 @@ ReferenceCandidate reference_candidate(const VoxelSequence& seq, const VoxelSet&
       seg.alpha_s -= s_origin;
       seg.hard_front_limit -= s_origin;
     }
-    const QpProblem qs = build_axis_qp(Axis::kS, local, s0, s_limits, params);
-    const QpProblem qd = build_axis_qp(Axis::kD, corridor, d0, d_limits, params);
+    // Both paths solve the reduced QP (equalities eliminated); tests/core/test_qp_reduction.cpp
+    // compares it with the full formulation within tolerances.
+    const ReducedAxisQp qs = reduce_axis_qp(build_axis_qp(Axis::kS, local, s0, s_limits, params), local);
+    const ReducedAxisQp qd =
+        reduce_axis_qp(build_axis_qp(Axis::kD, corridor, d0, d_limits, params), corridor);
     cand.layers_used = len;
-    const QpSolution xs = solver.solve(qs);
+    QpSolution ys, xs, xd;
+    (void)solve_axis_qp(solver, qs, ys, xs);
     ++cand.qps_solved;
-    QpSolution xd;
     if (xs.status == QpStatus::kSolved) {
-      xd = solver.solve(qd);
+      (void)solve_axis_qp(solver, qd, ys, xd);
       ++cand.qps_solved;
     }
     if (xs.status != QpStatus::kSolved || xd.status != QpStatus::kSolved) {
@@ -294,10 +308,17 @@ TEST(FastPath, AxisQpBuilderGivesBuildAxisQpsProblemBitForBit) {
     const QpProblem want_d = build_axis_qp(Axis::kD, c.corridor, c.d0, c.d_limits, c.params);
     EXPECT_TRUE(same_problem(builder.build(Axis::kS, c.local, c.s0, c.s_limits, c.params), want_s)) << i;
     EXPECT_TRUE(same_problem(builder.build(Axis::kD, c.corridor, c.d0, c.d_limits, c.params), want_d)) << i;
+    // The reduced problems too (kept reduced matrices, rewritten vectors).
+    const ReducedAxisQp reduced_s = reduce_axis_qp(want_s, c.local);
+    const ReducedAxisQp reduced_d = reduce_axis_qp(want_d, c.corridor);
+    EXPECT_TRUE(same_reduced(builder.build_reduced(Axis::kS, c.local, c.s0, c.s_limits, c.params), reduced_s)) << i;
+    EXPECT_TRUE(same_reduced(builder.build_reduced(Axis::kD, c.corridor, c.d0, c.d_limits, c.params), reduced_d)) << i;
   }
   // Outside the preconditions: build_axis_qp's invalid problem.
   Corridor empty;
   EXPECT_FALSE(builder.build(Axis::kS, empty, {}, {}, PlannerParams{}).check().empty());
+  EXPECT_FALSE(builder.build_reduced(Axis::kS, empty, {}, {}, PlannerParams{}).valid);
+  EXPECT_FALSE(builder.build_reduced(Axis::kS, empty, {}, {}, PlannerParams{}).problem.check().empty());
 }
 
 TEST(FastPath, AxisLimitsIntoEqualsAxisLimits) {
