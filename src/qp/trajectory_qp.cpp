@@ -502,6 +502,22 @@ Eigen::Matrix3d end_values_of_points(double duration) {
   return map;
 }
 
+/// The columns [first, first + count) of row `row` of continuity_elimination_map()'s free part
+/// T that can be non-zero (every other entry is exactly 0): a free point is its own column,
+/// a joint point depends on the previous segment's free points, segment 1's first three
+/// points on none. The products with T below skip the exact zeros, which only added +-0.
+struct FreeWindow {
+  Eigen::Index first = 0;
+  Eigen::Index count = 0;
+};
+FreeWindow free_window(Eigen::Index row) {
+  const Eigen::Index segment = row / kCp;
+  const Eigen::Index k = row % kCp;
+  if (k >= 3) return {3 * segment + (k - 3), 1};
+  if (segment > 0) return {3 * (segment - 1), 3};
+  return {0, 0};
+}
+
 }  // namespace
 
 Eigen::MatrixXd continuity_elimination_map(const std::vector<double>& durations) {
@@ -626,7 +642,10 @@ void reduce_axis_qp_vectors(const QpProblem& full, ReducedAxisQp& out) {
     double h_offset = 0.0;
     for (Eigen::Index k = 0; k < 3; ++k) h_offset += full.hessian(i, k) * out.offset(k);
     const double slope = h_offset + full.gradient(i);
-    for (Eigen::Index a = 0; a < ny; ++a) out.problem.gradient(a) += out.free_map(i, a) * slope;
+    const FreeWindow w = free_window(i);
+    for (Eigen::Index a = w.first; a < w.first + w.count; ++a) {
+      out.problem.gradient(a) += out.free_map(i, a) * slope;
+    }
     if (i < 3) objective_offset += out.offset(i) * (0.5 * h_offset + full.gradient(i));
   }
   out.objective_offset = objective_offset;
@@ -719,11 +738,11 @@ QpStatus solve_axis_qp(QpSolver& solver, const ReducedAxisQp& qp, QpSolution& re
     return out.status;
   }
   const Eigen::Index nx = qp.free_map.rows();
-  const Eigen::Index ny = qp.free_map.cols();
   out.x.resize(nx);
   for (Eigen::Index i = 0; i < nx; ++i) {
     double sum = qp.offset(i);
-    for (Eigen::Index a = 0; a < ny; ++a) sum += qp.free_map(i, a) * reduced.x(a);
+    const FreeWindow w = free_window(i);
+    for (Eigen::Index a = w.first; a < w.first + w.count; ++a) sum += qp.free_map(i, a) * reduced.x(a);
     out.x(i) = sum;
   }
   out.objective = reduced.objective + qp.objective_offset;
