@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <random>
@@ -31,6 +32,12 @@ namespace asvp {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string scientific(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", v);
+  return buffer;
+}
 
 // ------------------------------------------------------------------ an independent C2 curve
 
@@ -141,7 +148,7 @@ TEST(ContinuityElimination, ReproducesIndependentC2Curves) {
       EXPECT_LE(err, 1e-11) << "trial " << trial << " row " << r;
     }
   }
-  RecordProperty("worst_relative_error", std::to_string(worst));
+  RecordProperty("worst_relative_error", scientific(worst));
 }
 
 TEST(ContinuityElimination, HasTheSparseStructureOfTheJoints) {
@@ -312,8 +319,11 @@ TEST(ReducedAxisQp, RandomCorridorsMatchTheFullQpWithBothBackends) {
     }
     EXPECT_GT(tally.solved, 250) << solver->name();
     EXPECT_GT(tally.infeasible, 40) << solver->name();
+    RecordProperty(std::string(solver->name()) + "_solved_infeasible_compared",
+                   std::to_string(tally.solved) + " " + std::to_string(tally.infeasible) + " " +
+                       std::to_string(tally.compared));
     RecordProperty(std::string(solver->name()) + "_worst_relative_objective",
-                   std::to_string(tally.worst_objective));
+                   scientific(tally.worst_objective));
   }
 }
 
@@ -363,8 +373,11 @@ TEST(ReducedAxisQp, PlannerCorridorsMatchTheFullQpWithBothBackends) {
       }
     }
     EXPECT_GT(tally.solved, backend == QpBackend::kClp ? 200 : 500) << solver->name();
+    RecordProperty(std::string(solver->name()) + "_solved_infeasible_compared",
+                   std::to_string(tally.solved) + " " + std::to_string(tally.infeasible) + " " +
+                       std::to_string(tally.compared));
     RecordProperty(std::string(solver->name()) + "_worst_relative_objective",
-                   std::to_string(tally.worst_objective));
+                   scientific(tally.worst_objective));
   }
 }
 
