@@ -3,6 +3,10 @@
 /// The paper's QP for one axis (s or d) over a corridor: initial-state and C2 equalities,
 /// corridor and v / a / jerk inequalities on control points, the five objective terms.
 /// Variables: the 6 position control points of every segment, segment after segment.
+/// build_axis_qp() is that full formulation, kept as the reference of what is solved; the
+/// planner solves its reduced form (reduce_axis_qp(), solve_axis_qp()): the equalities
+/// eliminated by construction, half the variables and no equality phase, the same optimum
+/// (tests/core/test_qp_reduction.cpp compares both within tolerances).
 
 #include <Eigen/Core>
 #include <vector>
@@ -133,13 +137,18 @@ struct ReducedAxisQp {
 
 /// build_axis_qp()'s problem `full` (for `corridor`, whose segment durations it was built with)
 /// without its equalities, see ReducedAxisQp. The initial state is read from full.eq_rhs(0..2).
-/// A `full` that is not a valid build_axis_qp() problem of the corridor's segment count is
-/// passed on unchanged (valid = false), so that the solver rejects it as before.
+/// @pre `full` = build_axis_qp(axis, corridor, ...) for this corridor (the row layout and the
+/// durations are taken from it). A `full` whose dimensions do not fit the corridor's segment
+/// count, or a corridor segment without positive finite duration, is passed on unchanged
+/// (valid = false), so that the solver rejects it as it rejected the full problem.
 [[nodiscard]] ReducedAxisQp reduce_axis_qp(const QpProblem& full, const Corridor& corridor);
 
 /// Solves the reduced problem and maps the result back: `out` as QpSolver::solve_into() of the
-/// full problem would report it (x the 6 n control points, objective of the full problem,
-/// iterations of the reduced solve); `reduced` receives the solve in y (its storage reused).
+/// full problem would report it (x the 6 n control points [m], objective of the full problem,
+/// iterations of the reduced solve); `reduced` receives the solve in y (its storage reused, as
+/// that of out.x: no allocation once both have had their sizes). The path to the optimum is
+/// not the full problem's, so x and the objective agree with a solve of the full problem
+/// within the solver's tolerances, not bit for bit.
 /// kInfeasible without a solve when fixed_violation exceeds solver.feasibility_tolerance,
 /// kInvalidProblem when it is NaN. Deterministic: the same inputs give the same bits.
 QpStatus solve_axis_qp(QpSolver& solver, const ReducedAxisQp& qp, QpSolution& reduced,
