@@ -40,8 +40,12 @@ public:
   /// Reuse of known structures (see above); off = every solve factorises (for comparisons).
   bool reuse_structure = true;
 
-  /// Distinct structures kept (least recently used dropped first).
-  static constexpr std::size_t kStructureCache = 8;
+  /// Distinct structures kept (least recently used dropped first). The planner's structures are
+  /// one per axis and corridor length (up to 2 x 7 with the default knots) and pattern of
+  /// finite / equal bounds: with 8, planning unrelated snapshots (tests/alloc) cycled through
+  /// more than the cache held and 437 of 1696 solves factorised and reallocated again; with 16,
+  /// 31 (the first solve of each). About 50 kB per kept structure of 21 variables.
+  static constexpr std::size_t kStructureCache = 16;
   /// Solves so far that found their structure known (for tests and benchmarks).
   [[nodiscard]] long structure_reuses() const { return structure_reuses_; }
 

@@ -686,10 +686,11 @@ QpProblem new_vectors(const QpProblem& base, std::mt19937_64& rng) {
 
 TEST(QpActiveSet, StructureReuseIsBitIdentical) {
   std::mt19937_64 rng(31);
-  // Six structures (fewer than the cache holds), then twelve (more: entries get evicted and
-  // rebuilt), each solved again and again with new vectors, against a solver that never
-  // reuses and against a fresh solver.
-  for (const int structures : {6, 12}) {
+  // Fewer structures than the cache holds, then more (entries get evicted and rebuilt), each
+  // solved again and again with new vectors, against a solver that never reuses and against a
+  // fresh solver.
+  constexpr int kCache = static_cast<int>(detail::ActiveSetSolver::kStructureCache);
+  for (const int structures : {kCache - 2, kCache + 4}) {
     std::vector<Planted> bases;
     for (int b = 0; b < structures; ++b) {
       bases.push_back(planner_like(rng, 2 + b % 6));
