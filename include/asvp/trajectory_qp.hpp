@@ -3,7 +3,12 @@
 /// The paper's QP for one axis (s or d) over a corridor: initial-state and C2 equalities,
 /// corridor and v / a / jerk inequalities on control points, the five objective terms.
 /// Variables: the 6 position control points of every segment, segment after segment.
+/// build_axis_qp() is that full formulation, kept as the reference of what is solved; the
+/// planner solves its reduced form (reduce_axis_qp(), solve_axis_qp()): the equalities
+/// eliminated by construction, half the variables and no equality phase, the same optimum
+/// (tests/core/test_qp_reduction.cpp compares both within tolerances).
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "asvp/corridor.hpp"
@@ -83,6 +88,71 @@ struct AxisState {
 [[nodiscard]] QpProblem build_axis_qp(Axis axis, const Corridor& corridor, const AxisState& initial,
                                       const std::vector<SegmentLimits>& limits,
                                       const PlannerParams& params);
+
+/// The axis QP without its equalities: the C2 continuity and the initial state eliminated by
+/// construction (method-notes 5, performance.md). With the initial state q = (position,
+/// velocity, accel) and the free variables y, the last three control points c_{i,3..5} of every
+/// segment (3 n values, segment after segment), every control point is
+///   x = T y + offset,   offset = T_q q,
+/// with [T_q T] = continuity_elimination_map(durations): segment 1's first three points follow
+/// from q, segment i + 1's from the value, first and second derivative at the end of segment i,
+/// which depend on c_{i,3..5} only. Substituted into build_axis_qp()'s problem:
+///   H_r = T' H T,  g_r = T' (H offset + g),  A_r = A_in T,  bounds shifted by A_in offset.
+/// Two kinds of A_in rows do not become rows of A_r: rows on segment 1's points fixed by q
+/// (their reduced row is exactly 0: c_{1,0..2}, the first two velocity and the first
+/// acceleration point) are checked once against their bounds (`fixed_violation`), and the
+/// first position / velocity / acceleration point of segment i + 1, equal to the last one of
+/// segment i by continuity, is merged into that row (the intersection of both bounds). The
+/// reduced problem has 3 n variables instead of 6 n, no equalities and 18 n - 6 - 3 (n - 1)
+/// rows; its minimiser mapped back is the full problem's minimiser and
+/// objective = reduced objective + objective_offset.
+struct ReducedAxisQp {
+  QpProblem problem;           ///< In y; no equality rows.
+  Eigen::MatrixXd free_map;    ///< T, 6 n x 3 n.
+  Eigen::MatrixXd state_map;   ///< T_q, 6 n x 3.
+  Eigen::VectorXd offset;      ///< T_q q, 6 n (non-zero only on segment 1's first 3 points).
+  double objective_offset = 0.0; ///< 0.5 offset' H offset + g' offset.
+  /// Largest violation of a row fixed by q, and half the overlap of merged bounds that cross
+  /// (those rows get lower = upper = the midpoint); NaN when such a bound or q is not a number.
+  /// solve_axis_qp() reports kInfeasible when it exceeds the solver's feasibility_tolerance.
+  double fixed_violation = 0.0;
+  /// Per row of problem.in_matrix, the rows of the full A_in it stands for: `row_source` and,
+  /// for a merged joint row, `merged_source` (-1 if none). `fixed_rows`: the rows fixed by q.
+  std::vector<int> row_source, merged_source, fixed_rows;
+  bool valid = false;          ///< false: `problem` is the invalid full problem, passed on.
+};
+
+/// The map from (initial state, free points) to every control point of a C2 piecewise quintic
+/// with the given segment durations [s]: a 6 n x (3 + 3 n) matrix; column 0..2 multiply the
+/// initial position [m], velocity [m/s] and acceleration [m/s^2], column 3 + 3 i + k the free
+/// point c_{i,3+k} [m]. Row 6 i + k gives c_{i,k}: rows k = 3..5 are unit rows on segment i's
+/// free points; rows k = 0..2 depend on q (i = 0) or on c_{i-1,3..5} only (so each row has at
+/// most 3 non-zeros, and errors do not accumulate along the segments). The start rows solve
+/// the lower-triangular system "value, first, second derivative of the start = given" and the
+/// end rows are the last rows of derivative_map(0..2, dT), the map every v / a / jerk row of
+/// the QP is built from. Entries grow with the duration ratio dT_{i+1} / dT_i (c_{i+1,2} has
+/// terms in ratio^2): the planner's ratios 0.5..4 give entries below 40.
+/// @pre durations non-empty, every duration finite and > 0 (otherwise a 0 x 0 matrix).
+[[nodiscard]] Eigen::MatrixXd continuity_elimination_map(const std::vector<double>& durations);
+
+/// build_axis_qp()'s problem `full` (for `corridor`, whose segment durations it was built with)
+/// without its equalities, see ReducedAxisQp. The initial state is read from full.eq_rhs(0..2).
+/// @pre `full` = build_axis_qp(axis, corridor, ...) for this corridor (the row layout and the
+/// durations are taken from it). A `full` whose dimensions do not fit the corridor's segment
+/// count, or a corridor segment without positive finite duration, is passed on unchanged
+/// (valid = false), so that the solver rejects it as it rejected the full problem.
+[[nodiscard]] ReducedAxisQp reduce_axis_qp(const QpProblem& full, const Corridor& corridor);
+
+/// Solves the reduced problem and maps the result back: `out` as QpSolver::solve_into() of the
+/// full problem would report it (x the 6 n control points [m], objective of the full problem,
+/// iterations of the reduced solve); `reduced` receives the solve in y (its storage reused, as
+/// that of out.x: no allocation once both have had their sizes). The path to the optimum is
+/// not the full problem's, so x and the objective agree with a solve of the full problem
+/// within the solver's tolerances, not bit for bit.
+/// kInfeasible without a solve when fixed_violation exceeds solver.feasibility_tolerance,
+/// kInvalidProblem when it is NaN. Deterministic: the same inputs give the same bits.
+QpStatus solve_axis_qp(QpSolver& solver, const ReducedAxisQp& qp, QpSolution& reduced,
+                       QpSolution& out);
 
 /// Knots of a corridor: lt of every segment and ut of the last.
 [[nodiscard]] std::vector<double> corridor_knots(const Corridor& corridor);

@@ -93,28 +93,25 @@ void agents_near(const Trajectory& trajectory, const Scene& scene, double end, s
 }
 
 /// Below this planned speed the direction of the velocity says nothing about the footprint's
-/// orientation [m/s]: a plan creeping at centimetres per second with d_dot ~ 0 has a velocity
-/// heading ~ 0, while the vehicle stands at whatever angle it stopped (closed-loop seed 1032:
-/// 0.04 rad, 9 cm behind a stopped car at -0.06 rad, crept into it).
+/// orientation [m/s]: a plan creeping at centimetres per second has a velocity direction made
+/// of rounding and of lateral corrections of millimetres, while the car stands at whatever
+/// angle it stopped and can turn only by v * curvature. Closed-loop seed 1032 (density 1.5):
+/// the ego at 0.04 rad, 9 cm behind a stopped car at -0.06 rad, crept into it while its plans
+/// were checked along their velocity (~0 rad); with the velocity's direction at 1e-2 m/s, a
+/// box turned by 0.6 rad failed every plan that stood still.
 constexpr double kSlowSpeed = 0.5;
 
-/// The ego footprint at one instant: along the planned velocity and, when slow, also at the
-/// heading it had at t = 0 (a slow vehicle cannot have turned much); a hit of either counts.
+/// The ego footprint at one instant: along the planned velocity or, when slower than
+/// kSlowSpeed, at the heading the ego has at t = 0 (Scene::ego_heading).
 struct EgoFootprint {
-  OrientedBox moving{};
-  OrientedBox held{};
-  bool slow = false;
+  OrientedBox box{};
 
   EgoFootprint(double s, double d, double s_dot, double d_dot, const Scene& scene) {
-    const bool at_rest = std::abs(s_dot) + std::abs(d_dot) <= 1e-9;
-    const double heading = at_rest ? scene.ego_heading : std::atan2(d_dot, s_dot);
-    moving = OrientedBox{s, d, heading, scene.ego_length, scene.ego_width};
-    slow = !at_rest && s_dot * s_dot + d_dot * d_dot < kSlowSpeed * kSlowSpeed;
-    if (slow) held = OrientedBox{s, d, scene.ego_heading, scene.ego_length, scene.ego_width};
+    const bool slow = s_dot * s_dot + d_dot * d_dot < kSlowSpeed * kSlowSpeed;
+    const double heading = slow ? scene.ego_heading : std::atan2(d_dot, s_dot);
+    box = OrientedBox{s, d, heading, scene.ego_length, scene.ego_width};
   }
-  [[nodiscard]] bool hits(const OrientedBox& box) const {
-    return overlaps(moving, box) || (slow && overlaps(held, box));
-  }
+  [[nodiscard]] bool hits(const OrientedBox& other) const { return overlaps(box, other); }
 };
 
 /// An agent's footprint at time t: constant-velocity position, heading kept from t = 0.
