@@ -5,6 +5,7 @@
 #include "asvp/bezier.hpp"
 
 #include "bezier/curve_cache.hpp"
+#include "bezier/fixed_derivative_map.hpp"
 
 #include <algorithm>
 #include <array>
@@ -17,7 +18,7 @@
 namespace asvp {
 namespace {
 
-using FixedMap = Eigen::Matrix<double, kBezierControlPoints, kBezierControlPoints>;
+using FixedMap = detail::FixedDerivativeMap;
 
 /// C(r, j) for r, j <= 5: the derivative map's coefficients, looked up instead of recomputed
 /// on every evaluation (exact integers, so the same doubles as binomial() below).
@@ -42,10 +43,12 @@ double binomial(int n, int k) {
   return result;
 }
 
+}  // namespace
+
 /// The derivative map of derivative_map() in a fixed-size matrix (rows 0 .. 5 - order used).
 /// Row k of order r: m! / (m - r)! / dT^r * sum_j (-1)^(r - j) C(r, j) c_{k + j}, the r-th
 /// forward difference of the control points scaled by the degree factors and the duration.
-FixedMap fixed_derivative_map(int order, double duration) {
+FixedMap detail::fixed_derivative_map(int order, double duration) {
   FixedMap map = FixedMap::Zero();
   double factor = 1.0;
   for (int i = 0; i < order; ++i) {
@@ -63,13 +66,11 @@ FixedMap fixed_derivative_map(int order, double duration) {
   return map;
 }
 
-}  // namespace
-
 Eigen::MatrixXd derivative_map(int order, double duration) {
   if (order < 0 || order > kBezierDegree) {
     return Eigen::MatrixXd::Zero(0, kBezierControlPoints);
   }
-  const FixedMap map = fixed_derivative_map(order, duration);
+  const FixedMap map = detail::fixed_derivative_map(order, duration);
   return map.topRows(kBezierControlPoints - order);
 }
 
@@ -183,7 +184,7 @@ double PiecewiseBezier::evaluate(double t, int order) const {
   const Eigen::Map<const Eigen::Matrix<double, kBezierControlPoints, 1>> points(
       ctrl_.data() + kBezierControlPoints * i);
   const Eigen::Matrix<double, kBezierControlPoints, 1> derived =
-      fixed_derivative_map(order, duration) * points;
+      detail::fixed_derivative_map(order, duration) * points;
   return bezier_value(derived.data(), kBezierControlPoints - order, (t - lt) / duration);
 }
 
@@ -215,7 +216,7 @@ void CurveCache::assign(const PiecewiseBezier& curve) {
         ctrl.data() + kBezierControlPoints * si);
     for (int order = 0; order < kOrders; ++order) {
       const auto so = static_cast<std::size_t>(order);
-      const FixedMap fixed = fixed_derivative_map(order, duration);
+      const FixedMap fixed = detail::fixed_derivative_map(order, duration);
       // PiecewiseBezier::evaluate's product.
       const Eigen::Matrix<double, kBezierControlPoints, 1> derived = fixed * points;
       std::copy(derived.data(), derived.data() + kBezierControlPoints, derived_[si][so].begin());

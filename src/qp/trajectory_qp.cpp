@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "asvp/bezier.hpp"
+#include "bezier/fixed_derivative_map.hpp"
 #include "qp/axis_qp_builder.hpp"
 
 namespace asvp {
@@ -72,7 +73,8 @@ SegmentLimits normal_limits(Axis axis, const PlannerParams& params) {
 /// constant-jerk piece: the piece's position (origin 0) as quintic control points, mapped by
 /// derivative_map(1, h). Position monomials in x = tau / h: m1 = v h, m2 = a h^2 / 2,
 /// m3 = j h^3 / 6; Bernstein coefficient k = sum_i C(k, i) / C(5, i) m_i.
-Eigen::VectorXd constant_jerk_velocity_points(double v, double a, double j, double h) {
+/// Fixed size, so that axis_limits_into() does not allocate in the planning loop.
+Eigen::Matrix<double, kCp - 1, 1> constant_jerk_velocity_points(double v, double a, double j, double h) {
   const std::array<double, 4> m{0.0, v * h, a * h * h / 2.0, j * h * h * h / 6.0};
   // C(k, i) / C(5, i) for i = 0..3.
   Eigen::Matrix<double, kCp, 1> c;
@@ -87,7 +89,7 @@ Eigen::VectorXd constant_jerk_velocity_points(double v, double a, double j, doub
     }
     c(k) = sum;
   }
-  return derivative_map(1, h) * c;
+  return detail::fixed_derivative_map(1, h).topRows<kCp - 1>() * c;
 }
 
 /// Widens one velocity side along the knot-aligned fastest-return reference from (v0, a0).
@@ -108,7 +110,7 @@ void widen_velocity_side(bool down, const std::vector<double>& knots, double v0,
     // as fast as the jerk limit allows and landing on it when it is reached within the segment.
     const double target = down ? -a_max : a_max;
     const double jerk = std::clamp((target - a) / h, -j_max, j_max);
-    const Eigen::VectorXd points = constant_jerk_velocity_points(v, a, jerk, h);
+    const Eigen::Matrix<double, kCp - 1, 1> points = constant_jerk_velocity_points(v, a, jerk, h);
     if (down) {
       const double peak = points.maxCoeff();
       if (peak > bound.hi) {
