@@ -72,6 +72,31 @@ std::vector<std::string> row_methods(const std::vector<GroupSummary>& rows) {
   return out;
 }
 
+// The paper's two tables when the run holds built-in ablations next to other methods: Table I
+// = the methods that are not ablations (ASVP, STV, user presets) and the recorded human
+// drivers, Table II = ASVP and the ablations Comp. I-IV. Otherwise one table of everything.
+struct TableSection {
+  std::string title;                 // empty for the single table
+  std::vector<std::string> methods;  // "human" for the human row
+};
+
+std::vector<TableSection> table_sections(const std::vector<GroupSummary>& rows) {
+  static const char* const kAblations[] = {"fixed-count", "fixed-dt", "jerk-only", "jerk-end"};
+  const auto is_ablation = [](const std::string& m) {
+    return std::find(std::begin(kAblations), std::end(kAblations), m) != std::end(kAblations);
+  };
+  const std::vector<std::string> all = row_methods(rows);
+  TableSection first{"Table I: methods, baselines and the recorded human drivers", {}};
+  TableSection second{"Table II: ablations (Comp. I = fixed-count, Comp. II = fixed-dt, "
+                      "Comp. III = jerk-only, Comp. IV = jerk-end)", {}};
+  for (const auto& m : all) (is_ablation(m) ? second : first).methods.push_back(m);
+  if (second.methods.empty() || first.methods.size() < 2) return {TableSection{"", all}};
+  if (std::find(first.methods.begin(), first.methods.end(), "asvp") != first.methods.end()) {
+    second.methods.insert(second.methods.begin(), "asvp");
+  }
+  return {first, second};
+}
+
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -221,25 +246,28 @@ std::string table_text(const std::vector<GroupSummary>& rows) {
     if (!lk0 && r.maneuver == Maneuver::kLaneKeep) lk0 = &r;
     if (!lc0 && r.maneuver == Maneuver::kLaneChange) lc0 = &r;
   }
-  std::snprintf(buf, sizeof buf, "%-14s %-36s %-36s\n", "", ("Lane keeping (" + std::to_string(lk0 ? lk0->cases : 0) + " cases)").c_str(),
-                ("Lane change (" + std::to_string(lc0 ? lc0->cases : 0) + " cases)").c_str());
-  out += buf;
-  std::snprintf(buf, sizeof buf, "%-14s %8s %8s %8s %8s   %8s %8s %8s %8s\n", "Method", "Succ.", "Fail", "Risk", "Effi.",
-                "Succ.", "Fail", "Risk", "Effi.");
-  out += buf;
-  for (const auto& method : row_methods(rows)) {
-    const GroupSummary* lk = find_row(rows, method, Maneuver::kLaneKeep);
-    const GroupSummary* lc = find_row(rows, method, Maneuver::kLaneChange);
-    const bool human = method == "human";
-    const auto cells = [&](const GroupSummary* g) {
-      if (!g || g->cases == 0) return std::string("       -        -        -        -");
-      char c[128];
-      std::snprintf(c, sizeof c, "%8s %8s %8s %8.2f", human ? "-" : pct(g->success).c_str(),
-                    human ? "-" : pct(g->failure).c_str(), pct(g->risk).c_str(), g->efficiency);
-      return std::string(c);
-    };
-    std::snprintf(buf, sizeof buf, "%-14s %s   %s\n", human ? "Human" : method.c_str(), cells(lk).c_str(), cells(lc).c_str());
+  for (const TableSection& section : table_sections(rows)) {
+    if (!section.title.empty()) out += (out.empty() ? "" : "\n") + section.title + "\n";
+    std::snprintf(buf, sizeof buf, "%-14s %-36s %-36s\n", "", ("Lane keeping (" + std::to_string(lk0 ? lk0->cases : 0) + " cases)").c_str(),
+                  ("Lane change (" + std::to_string(lc0 ? lc0->cases : 0) + " cases)").c_str());
     out += buf;
+    std::snprintf(buf, sizeof buf, "%-14s %8s %8s %8s %8s   %8s %8s %8s %8s\n", "Method", "Succ.", "Fail", "Risk", "Effi.",
+                  "Succ.", "Fail", "Risk", "Effi.");
+    out += buf;
+    for (const auto& method : section.methods) {
+      const GroupSummary* lk = find_row(rows, method, Maneuver::kLaneKeep);
+      const GroupSummary* lc = find_row(rows, method, Maneuver::kLaneChange);
+      const bool human = method == "human";
+      const auto cells = [&](const GroupSummary* g) {
+        if (!g || g->cases == 0) return std::string("       -        -        -        -");
+        char c[128];
+        std::snprintf(c, sizeof c, "%8s %8s %8s %8.2f", human ? "-" : pct(g->success).c_str(),
+                      human ? "-" : pct(g->failure).c_str(), pct(g->risk).c_str(), g->efficiency);
+        return std::string(c);
+      };
+      std::snprintf(buf, sizeof buf, "%-14s %s   %s\n", human ? "Human" : method.c_str(), cells(lk).c_str(), cells(lc).c_str());
+      out += buf;
+    }
   }
   return out;
 }
@@ -252,26 +280,30 @@ std::string table_markdown(const std::vector<GroupSummary>& rows) {
     if (!lk0 && r.maneuver == Maneuver::kLaneKeep) lk0 = &r;
     if (!lc0 && r.maneuver == Maneuver::kLaneChange) lc0 = &r;
   }
-  out += "| Method | LK Succ. | LK Fail | LK Risk | LK Effi. (m/s) | LC Succ. | LC Fail | LC Risk | LC Effi. (m/s) |\n";
-  out += "|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& method : row_methods(rows)) {
-    const bool human = method == "human";
-    out += "| " + std::string(human ? "Human" : method) + " |";
-    for (const Maneuver m : {Maneuver::kLaneKeep, Maneuver::kLaneChange}) {
-      const GroupSummary* g = find_row(rows, method, m);
-      if (!g || g->cases == 0) {
-        out += " - | - | - | - |";
-        continue;
+  const std::vector<TableSection> sections = table_sections(rows);
+  for (const TableSection& section : sections) {
+    if (!section.title.empty()) out += (out.empty() ? "**" : "\n**") + section.title + "**\n\n";
+    out += "| Method | LK Succ. | LK Fail | LK Risk | LK Effi. (m/s) | LC Succ. | LC Fail | LC Risk | LC Effi. (m/s) |\n";
+    out += "|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& method : section.methods) {
+      const bool human = method == "human";
+      out += "| " + std::string(human ? "Human" : method) + " |";
+      for (const Maneuver m : {Maneuver::kLaneKeep, Maneuver::kLaneChange}) {
+        const GroupSummary* g = find_row(rows, method, m);
+        if (!g || g->cases == 0) {
+          out += " - | - | - | - |";
+          continue;
+        }
+        // Appended piece by piece: g++ 12 flags `" " + std::string` here as an overlapping
+        // memcpy (-Wrestrict, a known false positive) once the function is inlined differently.
+        out += ' ';
+        out += human ? std::string("-") : pct(g->success);
+        out += " | ";
+        out += human ? std::string("-") : pct(g->failure);
+        out += " | " + pct(g->risk) + " | " + fmt("%.2f", g->efficiency) + " |";
       }
-      // Appended piece by piece: g++ 12 flags `" " + std::string` here as an overlapping
-      // memcpy (-Wrestrict, a known false positive) once the function is inlined differently.
-      out += ' ';
-      out += human ? std::string("-") : pct(g->success);
-      out += " | ";
-      out += human ? std::string("-") : pct(g->failure);
-      out += " | " + pct(g->risk) + " | " + fmt("%.2f", g->efficiency) + " |";
+      out += "\n";
     }
-    out += "\n";
   }
   out += "\nCases: " + std::to_string(lk0 ? lk0->cases : 0) + " lane keeping (" +
          std::to_string(lk0 ? lk0->full_window_cases : 0) + " with the full window), " +

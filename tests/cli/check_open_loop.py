@@ -83,6 +83,26 @@ def main():
         if doc.get("log_voxels") != "all":
             fail("cases/%s: log_voxels %r, the default is 'all'" % (name, doc.get("log_voxels")))
 
+    # A baseline and an ablation: the paper's two tables, the human drivers in Table I only,
+    # ASVP in both.
+    tables_dir = a.out + "_tables"
+    shutil.rmtree(tables_dir, ignore_errors=True)
+    cmd = [a.asvp, "open-loop", "--data", *paths, "--cases", "1", "--seed", "3", "--threads", "2",
+           "--no-case-json", "--method", "asvp", "stv", "jerk-end", "--out", tables_dir]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    if p.returncode != 0:
+        fail("asvp stv jerk-end: exit status %d\nstderr:\n%s" % (p.returncode, p.stderr))
+    out = p.stdout
+    if "Table I:" not in out or "Table II:" not in out:
+        fail("asvp stv jerk-end: no 'Table I:' / 'Table II:' in the printed tables:\n" + out)
+    else:
+        first, second = out.split("Table II:", 1)
+        second = second.split("\n\n", 1)[0]
+        if "Human" not in first or "stv" not in first or "jerk-end" in first.split("Table I:", 1)[1]:
+            fail("Table I should hold asvp, stv and Human, not jerk-end:\n" + first)
+        if "jerk-end" not in second or "asvp" not in second or "Human" in second or "stv" in second:
+            fail("Table II should hold asvp and jerk-end only:\n" + second)
+
     # --log-voxels chosen: the same cases, smaller case files that say so.
     chosen_dir = a.out + "_chosen"
     shutil.rmtree(chosen_dir, ignore_errors=True)
