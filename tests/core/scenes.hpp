@@ -1,5 +1,6 @@
 #pragma once
 // Small builders of straight-road planning inputs for the planner tests.
+#include <cmath>
 #include <random>
 
 #include "asvp/types.hpp"
@@ -27,6 +28,20 @@ inline void add_agent(PlanningInput& in, int id, int lane, double s, double spee
   a.width = width;
   a.lane = lane;
   in.agents.push_back(a);
+}
+
+// Dense traffic on a straight 4-lane road: `agents` agents within +-95 m of the ego.
+inline PlanningInput dense_snapshot(std::mt19937_64& rng, int agents) {
+  std::uniform_real_distribution<double> s_dist(-95.0, 95.0), v_dist(8.0, 20.0), ego_v(5.0, 20.0);
+  std::uniform_int_distribution<int> lane_dist(0, 3);
+  PlanningInput in = straight_input(4, lane_dist(rng), ego_v(rng));
+  for (int k = 0; k < agents; ++k) {
+    const int lane = lane_dist(rng);
+    const double s = s_dist(rng);
+    if (std::abs(s) < 7.0 && std::abs(kLaneWidth * lane - in.ego.cartesian.y) < 2.5) continue;
+    add_agent(in, 1 + k, lane, s, v_dist(rng));
+  }
+  return in;
 }
 
 // A random traffic snapshot: 1-4 lanes, 0-25 agents, none overlapping the ego at t = 0.

@@ -123,19 +123,7 @@ bool same_trajectory(const Trajectory& a, const Trajectory& b) {
   return same_curve(a.s(), b.s()) && same_curve(a.d(), b.d()) && a.reference() == b.reference();
 }
 
-// Dense traffic on a straight 4-lane road.
-PlanningInput dense_snapshot(std::mt19937_64& rng, int agents) {
-  std::uniform_real_distribution<double> s_dist(-95.0, 95.0), v_dist(8.0, 20.0), ego_v(5.0, 20.0);
-  std::uniform_int_distribution<int> lane_dist(0, 3);
-  PlanningInput in = test::straight_input(4, lane_dist(rng), ego_v(rng));
-  for (int k = 0; k < agents; ++k) {
-    const int lane = lane_dist(rng);
-    const double s = s_dist(rng);
-    if (std::abs(s) < 7.0 && std::abs(test::kLaneWidth * lane - in.ego.cartesian.y) < 2.5) continue;
-    test::add_agent(in, 1 + k, lane, s, v_dist(rng));
-  }
-  return in;
-}
+using test::dense_snapshot;
 
 // `layers` layers over 5 s (0 layers: a single knot, the degenerate case).
 std::vector<double> knots_of(int layers) {
