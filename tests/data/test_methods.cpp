@@ -3,7 +3,9 @@
 
 #include <set>
 
+#include "asvp/data/examples.hpp"
 #include "asvp/data/methods.hpp"
+#include "asvp/planner.hpp"
 
 namespace asvp::data {
 namespace {
@@ -32,6 +34,31 @@ TEST(Methods, EachPresetDiffersFromTheDefaultExactlyInItsDocumentedSwitches) {
   EXPECT_NE(methods[5].params.effective_weights()[1], 0.0);
   const auto knots = methods[3].params.effective_knots();
   EXPECT_NEAR(knots[1] - knots[0], knots[7] - knots[6], 1e-12);
+}
+
+TEST(Methods, EachMethodPlansEveryExampleSnapshot) {
+  // Every built-in method on every shipped example scene (examples/*.json), with the scene's
+  // ego footprint: a trajectory comes back, verified or the emergency one, never an input or
+  // internal error, and the plan starts at the ego's state.
+  int plans = 0, verified = 0;
+  for (const Method& method : builtin_methods()) {
+    for (const auto& name : example_names()) {
+      SCOPED_TRACE(method.name + " on " + name);
+      PlannerParams params = method.params;
+      const auto snapshot = example_snapshot(name, params);
+      ASSERT_TRUE(snapshot) << snapshot.error().message;
+      const PlanResult r = Planner(snapshot->params).plan(snapshot->input);
+      ASSERT_TRUE(r.has_trajectory()) << to_string(r.status) << ": " << r.message;
+      EXPECT_TRUE(r.status == Status::kSuccess || r.status == Status::kAllCandidatesFailed ||
+                  r.status == Status::kNoCorridor)
+          << to_string(r.status) << ": " << r.message;
+      EXPECT_NEAR(r.trajectory.frenet_at(0.0).s_dot, r.scene.ego.s_dot, 1e-6);
+      ++plans;
+      verified += r.ok() ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(plans, static_cast<int>(builtin_methods().size() * example_names().size()));
+  EXPECT_GT(verified, plans / 2);  // most scenes are plannable by every method
 }
 
 TEST(Methods, PresetFilesMatchTheBuiltIns) {
