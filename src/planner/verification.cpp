@@ -103,16 +103,11 @@ constexpr double kSlowSpeed = 0.5;
 
 /// The ego footprint at one instant: along the planned velocity or, when slower than
 /// kSlowSpeed, at the heading the ego has at t = 0 (Scene::ego_heading).
-struct EgoFootprint {
-  OrientedBox box{};
-
-  EgoFootprint(double s, double d, double s_dot, double d_dot, const Scene& scene) {
-    const bool slow = s_dot * s_dot + d_dot * d_dot < kSlowSpeed * kSlowSpeed;
-    const double heading = slow ? scene.ego_heading : std::atan2(d_dot, s_dot);
-    box = OrientedBox{s, d, heading, scene.ego_length, scene.ego_width};
-  }
-  [[nodiscard]] bool hits(const OrientedBox& other) const { return overlaps(box, other); }
-};
+OrientedBox ego_box(double s, double d, double s_dot, double d_dot, const Scene& scene) {
+  const bool slow = s_dot * s_dot + d_dot * d_dot < kSlowSpeed * kSlowSpeed;
+  const double heading = slow ? scene.ego_heading : std::atan2(d_dot, s_dot);
+  return OrientedBox{s, d, heading, scene.ego_length, scene.ego_width};
+}
 
 /// An agent's footprint at time t: constant-velocity position, heading kept from t = 0.
 OrientedBox agent_box(const FrenetAgent& o, double t) {
@@ -134,9 +129,9 @@ double first_collision_time(const Trajectory& trajectory, const Scene& scene, do
   for (int i = 0; i <= steps; ++i) {
     const double t = std::min(end, i * dt);
     const FrenetState f = trajectory.frenet_at(t);
-    const EgoFootprint ego(f.s, f.d, f.s_dot, f.d_dot, scene);
+    const OrientedBox ego = ego_box(f.s, f.d, f.s_dot, f.d_dot, scene);
     for (int a : near) {
-      if (ego.hits(agent_box(scene.agents[a], t))) {
+      if (overlaps(ego, agent_box(scene.agents[a], t))) {
         if (agent != nullptr) *agent = a;
         return t;
       }
@@ -289,15 +284,15 @@ double first_collision_time_fast(const Trajectory& trajectory, const Scene& scen
     const double t = std::min(end, i * dt);
     const double fs = ws.s.evaluate(t, 0);
     const double fd = ws.d.evaluate(t, 0);
-    std::optional<EgoFootprint> ego;
+    std::optional<OrientedBox> ego;
     for (int a : near) {
       const FrenetAgent& o = scene.agents[a];
       const double cs = o.s_at(t);
       const double cd = o.d_at(t);
       const double reach = ego_radius + 0.5 * std::hypot(o.length, o.width) + kCircleMargin;
       if (std::abs(cs - fs) > reach || std::abs(cd - fd) > reach) continue;
-      if (!ego) ego.emplace(fs, fd, ws.s.evaluate(t, 1), ws.d.evaluate(t, 1), scene);
-      if (ego->hits(OrientedBox{cs, cd, o.heading, o.length, o.width})) {
+      if (!ego) ego = ego_box(fs, fd, ws.s.evaluate(t, 1), ws.d.evaluate(t, 1), scene);
+      if (overlaps(*ego, OrientedBox{cs, cd, o.heading, o.length, o.width})) {
         if (agent != nullptr) *agent = a;
         return t;
       }
