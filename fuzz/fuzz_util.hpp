@@ -133,6 +133,31 @@ inline PlannerParams decode_params(ByteReader& r) {
   return p;
 }
 
+/// Parameters added after the seed corpus was made (the braking reserve, the emergency stop,
+/// the agents' lateral prediction, the curvature check's speed, the overhangs, the
+/// verification tolerance), read from the bytes after the agents so that every input of
+/// fuzz/corpus decodes as it did before. Nothing is read when the bytes are used up (a
+/// used-up reader returns zero bits, which would read as "change everything").
+inline void decode_late_params(ByteReader& r, PlannerParams& p) {
+  if (r.empty()) return;
+  const std::uint8_t mask = r.u8();
+  if ((mask & 1U) != 0) p.braking_reserve = !p.braking_reserve;
+  if ((mask & 2U) != 0) {
+    p.emergency_decel = r.number(0.1, 12.0);
+    p.emergency_jerk = r.number(0.1, 20.0);
+  }
+  if ((mask & 4U) != 0) {
+    p.lateral_prediction_time = r.number(0.0, 8.0);
+    p.lateral_prediction_min_speed = r.number(0.0, 3.0);
+  }
+  if ((mask & 8U) != 0) p.curvature_check_min_speed = r.number(0.0, 10.0);
+  if ((mask & 16U) != 0) {
+    p.front_overhang = r.number(0.0, 4.0);
+    p.rear_overhang = r.number(0.0, 4.0);
+  }
+  if ((mask & 32U) != 0) p.verification_tolerance = r.number(1e-9, 1e-2);
+}
+
 /// Lanes offset to the left of a base polyline by k * width (k = 0..lanes-1), neighbours linked.
 inline Road offset_road(const std::vector<Vec2>& base, int lanes, double width) {
   Road road;
@@ -264,6 +289,7 @@ inline DecodedInput decode_planning_input(ByteReader& r) {
     in.agents.push_back(a);
   }
   if (r.flag(30)) in.desired_lane = r.integer(-2, lane_count + 1);
+  decode_late_params(r, out.params);
   return out;
 }
 

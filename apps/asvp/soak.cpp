@@ -1,14 +1,16 @@
 // `asvp soak`: long closed-loop runs of the planner in the highway simulator, checking that the
 // process stays healthy over hours of driving: resident memory sampled after every run (no
-// growth after warm-up), a cycle-time watchdog (thread CPU time of every planning cycle, and a
-// hang detector on wall time), and optional faults from the simulator's FaultInjection:
+// growth after warm-up), a cycle-time watchdog (thread CPU time of every planning cycle, a
+// cycle above the limit re-timed on a second planner to tell planner work from an interrupted
+// thread, and a hang detector on wall time), and optional faults from the simulator's FaultInjection:
 // perception noise and drop-outs on every run, a late cut-in or a leader braking at 6 m/s^2 on
 // every third run (docs/robustness.md).
 //
 //   asvp soak --hours 10 --minutes 8 --densities 0.5,1,1.5
 //   asvp soak --hours 1 --faults noise,drop,cutin,brake --csv faults.csv
 //
-// Exit status 0 when every check passed (simulated time reached, no cycle above the CPU limit,
+// Exit status 0 when every check passed (simulated time reached, no cycle above the CPU limit
+// on its re-timing,
 // RSS growth within the limit, and without faults no ego collision), 1 otherwise, 2 for bad
 // arguments; a hang aborts the process.
 
@@ -68,6 +70,7 @@ struct SoakOptions {
   std::uint64_t first_seed = 1000;
   std::string method = "asvp";
   double max_cycle_ms = 20.0;   // thread CPU time per planning cycle
+  int retimes = 3;              // re-timings of a cycle above max_cycle_ms (0 = count it as it is)
   double hang_ms = 5000.0;      // wall time of one cycle that counts as a hang (abort)
   double rss_growth_mb = 16.0;  // allowed growth of the RSS after the warm-up runs
   int warmup_runs = 3;
@@ -83,11 +86,20 @@ struct SoakOptions {
 };
 
 /// The planner controller with cycle timing and the hang watchdog's start mark around it.
+///
+/// Thread CPU time on a virtual machine also counts time the hypervisor takes the core away
+/// (steal), so a single cycle can read 20 ms while the planner did 0.6 ms of work (session 4:
+/// one cycle in 180,000; its replay cost 0.6 ms). A cycle above the limit is therefore planned
+/// again, on the same snapshot, by a second planner kept for this (`retimes` times, the
+/// fastest counted): planner work is deterministic and repeats, an interruption does not.
+/// The second planner starts cold and lacks the first's previous plan, so its figure is an
+/// upper bound of the work of a cycle that planned normally. Both counts are reported; the
+/// watchdog fails on the re-timed one.
 class TimedController final : public eval::CycleController {
 public:
   TimedController(const eval::ClosedLoopConfig& config, const SoakOptions& options,
                   std::atomic<std::int64_t>& cycle_start)
-      : inner_(*config.planner_params(), config), options_(options), cycle_start_(cycle_start) {}
+      : config_(config), inner_(*config.planner_params(), config), options_(options), cycle_start_(cycle_start) {}
 
   sim::EgoCommand plan(const sim::SimSnapshot& snapshot, eval::CycleRecord& record, bool detail) override {
     cycle_start_.store(steady_ns());
@@ -101,25 +113,51 @@ public:
     max_cpu_ms = std::max(max_cpu_ms, cpu);
     max_wall_ms = std::max(max_wall_ms, wall);
     if (cpu > options_.max_cycle_ms) {
-      if (over_cpu == 0) {
-        first_over = "t = " + std::to_string(snapshot.time) + " s: " + std::to_string(cpu) + " ms CPU, " +
-                     record.status_name;
-      }
+      const double again = retime(snapshot, detail);
+      const bool confirmed = options_.retimes <= 0 || again > options_.max_cycle_ms;
+      const std::string what = "t = " + std::to_string(snapshot.time) + " s: " + std::to_string(cpu) +
+                               " ms CPU, " + record.status_name +
+                               (options_.retimes > 0 ? ", re-timed " + std::to_string(again) + " ms" : std::string());
+      if (over_cpu == 0) first_over = what;
+      if (confirmed && over_cpu_retimed == 0) first_confirmed = what;
       ++over_cpu;
+      if (confirmed) ++over_cpu_retimed;
+      max_retimed_ms = std::max(max_retimed_ms, options_.retimes > 0 ? again : cpu);
     }
     if (wall > options_.max_cycle_ms) ++over_wall;
     return command;
   }
 
   long cycles = 0;
-  long over_cpu = 0;
+  long over_cpu = 0;          // cycles above the limit as measured
+  long over_cpu_retimed = 0;  // of those, still above it on their fastest re-timing
+  double max_retimed_ms = 0.0;
   long over_wall = 0;
   double max_cpu_ms = 0.0;
   double max_wall_ms = 0.0;
-  std::string first_over;
+  std::string first_over;       // the first cycle above the limit
+  std::string first_confirmed;  // the first one still above it re-timed
 
 private:
+  /// The fastest of `retimes` plans of the snapshot on the second planner [ms thread CPU].
+  double retime(const sim::SimSnapshot& snapshot, bool detail) {
+    if (options_.retimes <= 0) return 0.0;
+    if (!retimer_) retimer_ = std::make_unique<eval::PlannerController>(*config_.planner_params(), config_);
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < options_.retimes; ++k) {
+      eval::CycleRecord scratch;
+      cycle_start_.store(steady_ns());
+      const double cpu0 = thread_cpu_ms();
+      (void)retimer_->plan(snapshot, scratch, detail);
+      best = std::min(best, thread_cpu_ms() - cpu0);
+      cycle_start_.store(0);
+    }
+    return best;
+  }
+
+  const eval::ClosedLoopConfig& config_;
   eval::PlannerController inner_;
+  std::unique_ptr<eval::PlannerController> retimer_;
   const SoakOptions& options_;
   std::atomic<std::int64_t>& cycle_start_;
 };
@@ -206,7 +244,8 @@ int run_soak(const SoakOptions& o) {
   if (csv) {
     std::fprintf(csv, "run,kind,seed,density,simulated_s,cycles,collisions,planning_failures,fallbacks,"
                       "event_id,event_cycles,event_fallbacks,first_fallback_s,min_response_time_s,"
-                      "max_cpu_ms,max_wall_ms,cycles_over_cpu,cycles_over_wall,rss_kb,statuses\n");
+                      "max_cpu_ms,max_wall_ms,cycles_over_cpu,cycles_over_cpu_retimed,cycles_over_wall,rss_kb,"
+                      "statuses\n");
   }
   std::printf("%4s %-6s %6s %7s %8s %6s %4s %5s %5s %6s %8s %7s %7s %5s %7s\n", "run", "kind", "seed", "density",
               "sim_s", "cycles", "coll", "fail", "fallb", "ev_fb", "min_rt_s", "cpu_ms", "wall_ms", ">cpu",
@@ -214,12 +253,12 @@ int run_soak(const SoakOptions& o) {
 
   const double target_s = o.hours * 3600.0;
   double simulated = 0.0;
-  long cycles = 0, over_cpu = 0, over_wall = 0, collisions = 0, failures = 0, fallbacks = 0;
+  long cycles = 0, over_cpu = 0, over_cpu_retimed = 0, over_wall = 0, collisions = 0, failures = 0, fallbacks = 0;
   long event_runs = 0, event_collisions = 0, event_fallback_runs = 0, events_missed = 0;
-  double max_cpu = 0.0, max_wall = 0.0;
+  double max_cpu = 0.0, max_wall = 0.0, max_retimed = 0.0;
   std::map<std::string, long> statuses;
   std::vector<long> rss;
-  std::string first_over;
+  std::string first_over, first_confirmed;
   int run = 0;
   const auto wall_start = std::chrono::steady_clock::now();
   while (simulated < target_s) {
@@ -264,9 +303,15 @@ int run_soak(const SoakOptions& o) {
     simulated += m.simulated_s;
     cycles += controller.cycles;
     over_cpu += controller.over_cpu;
+    over_cpu_retimed += controller.over_cpu_retimed;
+    max_retimed = std::max(max_retimed, controller.max_retimed_ms);
     over_wall += controller.over_wall;
+    const std::string where = "run " + std::to_string(run) + " (seed " + std::to_string(seed) + "), ";
+    if (first_confirmed.empty() && !controller.first_confirmed.empty()) {
+      first_confirmed = where + controller.first_confirmed;
+    }
     if (first_over.empty() && !controller.first_over.empty()) {
-      first_over = "run " + std::to_string(run) + " (seed " + std::to_string(seed) + "), " + controller.first_over;
+      first_over = where + controller.first_over;
     }
     max_cpu = std::max(max_cpu, controller.max_cpu_ms);
     max_wall = std::max(max_wall, controller.max_wall_ms);
@@ -305,11 +350,12 @@ int run_soak(const SoakOptions& o) {
     }
     std::fflush(stdout);
     if (csv) {
-      std::fprintf(csv, "%d,%s,%llu,%g,%.3f,%ld,%zu,%d,%d,%d,%d,%d,%.1f,%.3f,%.3f,%.3f,%ld,%ld,%ld,%s\n", run,
+      std::fprintf(csv, "%d,%s,%llu,%g,%.3f,%ld,%zu,%d,%d,%d,%d,%d,%.1f,%.3f,%.3f,%.3f,%ld,%ld,%ld,%ld,%s\n", run,
                    kind.c_str(), static_cast<unsigned long long>(seed), config.sim.density, m.simulated_s,
                    controller.cycles, m.collisions.size(), m.planning_failures, m.fallbacks, event_id, es.cycles,
                    es.fallbacks, es.first_fallback, min_rt, controller.max_cpu_ms, controller.max_wall_ms,
-                   controller.over_cpu, controller.over_wall, rss_kb, status_list.c_str());
+                   controller.over_cpu, controller.over_cpu_retimed, controller.over_wall, rss_kb,
+                   status_list.c_str());
       std::fflush(csv);
     }
     ++run;
@@ -340,12 +386,20 @@ int run_soak(const SoakOptions& o) {
   }
   std::printf("soak: cycle time max %.2f ms CPU, %.2f ms wall; cycles above %.0f ms: %ld CPU, %ld wall\n", max_cpu,
               max_wall, o.max_cycle_ms, over_cpu, over_wall);
+  if (o.retimes > 0) {
+    std::printf("soak: of the %ld cycles above %.0f ms, %ld still above it re-timed (fastest of %d on a second "
+                "planner; max %.2f ms)\n",
+                over_cpu, o.max_cycle_ms, over_cpu_retimed, o.retimes, max_retimed);
+  }
   if (!first_over.empty()) std::printf("soak: first cycle above the CPU limit: %s\n", first_over.c_str());
+  if (o.retimes > 0 && !first_confirmed.empty()) {
+    std::printf("soak: first cycle above the CPU limit re-timed: %s\n", first_confirmed.c_str());
+  }
   std::printf("soak: RSS after warm-up %.1f MB, late max %.1f MB, growth %.1f MB (limit %.1f), peak VmHWM %.1f MB\n",
               static_cast<double>(base) / 1024.0, static_cast<double>(late) / 1024.0, growth_mb, o.rss_growth_mb,
               static_cast<double>(proc_status_kb("VmHWM")) / 1024.0);
   const bool time_ok = simulated >= target_s;
-  const bool cpu_ok = over_cpu == 0;
+  const bool cpu_ok = (o.retimes > 0 ? over_cpu_retimed : over_cpu) == 0;
   const bool rss_ok = growth_mb <= o.rss_growth_mb;
   // Without faults the planner is expected not to collide; with faults collisions are reported.
   const bool safe = !o.faults.empty() || collisions == 0;
@@ -372,6 +426,11 @@ Runner register_soak(CLI::App& app) {
   sub->add_option("--method", o->method, "Planner method")->capture_default_str();
   sub->add_option("--max-cycle-ms", o->max_cycle_ms, "Watchdog: thread CPU time per planning cycle [ms]")
       ->capture_default_str();
+  sub->add_option("--retimes", o->retimes,
+                  "Re-timings of a cycle above --max-cycle-ms on a second planner (the fastest counts; 0 = "
+                  "count the cycle as measured)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100));
   sub->add_option("--hang-ms", o->hang_ms, "Abort when one cycle runs this long (wall) [ms]")->capture_default_str();
   sub->add_option("--rss-growth-mb", o->rss_growth_mb, "Allowed RSS growth after the warm-up runs [MB]")
       ->capture_default_str();

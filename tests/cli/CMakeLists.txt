@@ -59,6 +59,12 @@ if(ASVP_PYTHON3)
 endif()
 
 if(ASVP_PYTHON3)
+  # `asvp soak` verdicts: watchdog pass / fail (as measured and re-timed), the CSV counts, exit 2.
+  add_test(NAME cli.soak
+    COMMAND ${ASVP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_soak.py --asvp ${ASVP_CLI}
+            --work ${CMAKE_CURRENT_BINARY_DIR}/soak_check)
+  set_tests_properties(cli.soak PROPERTIES TIMEOUT 120)
+
   # `asvp view` on a short closed-loop episode: exit status, a self-contained page with the log's
   # voxels and candidates, the figures of --figures, exit 2 for unusable input.
   add_test(NAME cli.view
