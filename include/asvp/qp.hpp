@@ -66,6 +66,9 @@ public:
   /// The same solve into `out` (same status, x, objective, iterations, bit for bit), reusing
   /// the storage of out.x: no allocation once out.x has had the problem's size. Returns
   /// out.status.
+  /// @warning When the status is not kSolved, out.x is no solution: the active-set backend
+  /// keeps its storage (whatever its size) filled with NaN, so that a failed solve does not
+  /// make the next one allocate; solve() and the default implementation leave it empty.
   virtual QpStatus solve_into(const QpProblem& problem, QpSolution& out) {
     out = solve(problem);
     return out.status;

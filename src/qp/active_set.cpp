@@ -46,6 +46,7 @@ constexpr double kOptimalityRel = 1e-6;
 QpSolution ActiveSetSolver::solve(const QpProblem& problem) {
   QpSolution out;
   (void)solve_into(problem, out);
+  if (out.status != QpStatus::kSolved) out.x.resize(0);
   return out;
 }
 
@@ -95,11 +96,13 @@ QpStatus ActiveSetSolver::solve_into(const QpProblem& problem, QpSolution& out) 
     }
     out.status = valid ? run(problem, known, out) : QpStatus::kInvalidProblem;
     if (out.status != QpStatus::kSolved) {
-      out.x.resize(0);
+      // NaN, not resize(0): freeing the storage made the next solve into `out` allocate
+      // (the planner's only solver allocations in steady state, 0.05 per cycle).
+      out.x.setConstant(std::numeric_limits<double>::quiet_NaN());
       out.objective = 0.0;
     }
   } catch (...) {
-    out.x.resize(0);
+    out.x.setConstant(std::numeric_limits<double>::quiet_NaN());
     out.objective = 0.0;
     out.iterations = 0;
     out.status = QpStatus::kNumericalError;

@@ -180,6 +180,12 @@ void note_allocation() {
   const Owner owner = owner_of_stack();
   if (owner == Owner::kQpSolver) {
     g_solver_allocations.fetch_add(1, std::memory_order_relaxed);
+    if (g_trace && std::getenv("ASVP_ALLOC_TRACE_SOLVER") != nullptr) {
+      void* frames[32];
+      const int n = backtrace(frames, 32);
+      backtrace_symbols_fd(frames, n, 2);
+      std::fputs("----\n", stderr);
+    }
   } else if (owner == Owner::kQpOther) {
     g_qp_other_allocations.fetch_add(1, std::memory_order_relaxed);
   } else if (g_trace) {
@@ -401,8 +407,9 @@ TEST(Allocation, FastStagesDoNotAllocateOnceWarm) {
 // PlanResult by one planner, twice over. Storage grows only when a cycle needs more than any
 // cycle before it (more agents, voxels in a layer, edges of a voxel): the first pass shows how
 // often that happens after the first cycle (printed); in the second pass every size has been
-// seen, and no cycle may allocate outside src/qp. The QP code's shares are printed.
-TEST(Allocation, ClosedLoopCyclesAllocateNothingOutsideTheQpCodeOnceGrown) {
+// seen, and no cycle may allocate at all (outside src/qp, in the QP solver, in the rest of
+// src/qp). The shares of each pass are printed.
+TEST(Allocation, ClosedLoopCyclesAllocateNothingOnceGrown) {
   bench::CorpusOptions options;
   options.keep_every = 1;  // every cycle: consecutive planning inputs
   options.us101 = false;
@@ -425,8 +432,9 @@ TEST(Allocation, ClosedLoopCyclesAllocateNothingOutsideTheQpCodeOnceGrown) {
     Totals& totals = passes[pass];
     for (std::size_t i = 0; i < inputs.size(); ++i) {
       long other = 0, solver = 0, qp_other = 0;
-      // ASVP_ALLOC_TRACE=<pass> prints where cycles after the first allocate outside src/qp
-      // (frames without a name: addr2line -f -C -e asvp_alloc_tests <offset>).
+      // ASVP_ALLOC_TRACE=<pass> prints where cycles after the first allocate outside src/qp,
+      // with ASVP_ALLOC_TRACE_SOLVER set also in the solver (frames without a name:
+      // addr2line -f -C -e asvp_alloc_tests <offset>).
       const char* trace = std::getenv("ASVP_ALLOC_TRACE");
       g_trace = trace != nullptr && pass == std::atoi(trace) && i > 0;
       {
@@ -444,6 +452,8 @@ TEST(Allocation, ClosedLoopCyclesAllocateNothingOutsideTheQpCodeOnceGrown) {
       if (pass == 1) {
         EXPECT_EQ(other, 0) << "cycle " << i << " allocated outside src/qp (status "
                             << to_string(out.status) << ", " << out.message << ")";
+        EXPECT_EQ(solver, 0) << "cycle " << i << " allocated in the QP solver";
+        EXPECT_EQ(qp_other, 0) << "cycle " << i << " allocated in src/qp outside the solver";
       }
       totals.other += other;
       totals.solver += solver;
@@ -474,11 +484,11 @@ TEST(Allocation, ClosedLoopCyclesAllocateNothingOutsideTheQpCodeOnceGrown) {
 }
 #endif
 
-// A second pass over unrelated snapshots (each a new traffic situation) into one kept result:
-// the first pass has grown every workspace to what the corpus needs, so nothing outside the
-// solver allocates in the second. The solver keeps a bounded number of problem structures and
-// this corpus has more patterns of bounds than it keeps: its share is printed.
-TEST(Allocation, SecondPassOverUnrelatedSnapshotsAllocatesNothingOutsideTheSolver) {
+// A pass over unrelated snapshots (each a new traffic situation) into one kept result after
+// warm-up passes that have grown every workspace to what the corpus needs: nothing allocates.
+// The solver keeps fewer problem structures than this corpus has patterns of bounds, so it
+// evicts and rebuilds structures here; an evicted entry's storage is reused for the new one.
+TEST(Allocation, SecondPassOverUnrelatedSnapshotsAllocatesNothing) {
   const PlannerParams params;
   Planner planner(params);
   const auto inputs = corpus();
@@ -512,6 +522,8 @@ TEST(Allocation, SecondPassOverUnrelatedSnapshotsAllocatesNothingOutsideTheSolve
               static_cast<double>(qp_other) / cycles, static_cast<double>(qps) / cycles);
   EXPECT_GT(successes, 60);
   EXPECT_EQ(other, 0);
+  EXPECT_EQ(solver, 0);
+  EXPECT_EQ(qp_other, 0);
 }
 
 }  // namespace

@@ -746,11 +746,34 @@ TEST(QpActiveSet, SolveIntoEqualsSolveAndKeepsItsStorage) {
     const QpSolution fresh = make_qp_solver(QpBackend::kActiveSet)->solve(q);
     ASSERT_EQ(status, fresh.status);
     ASSERT_EQ(into.status, fresh.status);
-    EXPECT_TRUE(bit_identical(into.x, fresh.x));
     if (status == QpStatus::kSolved) {
-      EXPECT_EQ(into.x.data(), storage);
+      EXPECT_TRUE(bit_identical(into.x, fresh.x));
     }
+    EXPECT_EQ(into.x.data(), storage);
   }
+  // A failed solve keeps the storage (NaN values), so the next solve does not allocate;
+  // solve() returns no x.
+  QpProblem infeasible = base.qp;
+  const Eigen::Index n = infeasible.variables();
+  const Eigen::Index rows = infeasible.in_matrix.rows();
+  infeasible.in_matrix.conservativeResize(rows + 2, n);
+  infeasible.in_matrix.bottomRows(2).setZero();
+  infeasible.in_matrix(rows, 0) = 1.0;  // x0 >= 1e3 and x0 <= -1e3
+  infeasible.in_matrix(rows + 1, 0) = 1.0;
+  infeasible.in_lower.conservativeResize(rows + 2);
+  infeasible.in_upper.conservativeResize(rows + 2);
+  infeasible.in_lower.tail(2) << 1e3, -kInf;
+  infeasible.in_upper.tail(2) << kInf, -1e3;
+  ASSERT_TRUE(infeasible.check().empty()) << infeasible.check();
+  ASSERT_EQ(solver.solve_into(base.qp, into), QpStatus::kSolved);
+  EXPECT_EQ(solver.solve_into(infeasible, into), QpStatus::kInfeasible);
+  EXPECT_EQ(into.x.data(), storage);
+  ASSERT_EQ(into.x.size(), n);
+  for (Eigen::Index k = 0; k < n; ++k) EXPECT_TRUE(std::isnan(into.x(k))) << k;
+  EXPECT_EQ(solver.solve(infeasible).x.size(), 0);
+  ASSERT_EQ(solver.solve_into(base.qp, into), QpStatus::kSolved);
+  EXPECT_EQ(into.x.data(), storage);
+  EXPECT_TRUE(bit_identical(into.x, make_qp_solver(QpBackend::kActiveSet)->solve(base.qp).x));
   // The CLP backend through the interface's default.
   auto clp = make_qp_solver(QpBackend::kClp);
   QpSolution by_clp;
