@@ -236,10 +236,21 @@ void build_lanes(RecordedScene& scene) {
     scene.lane_lanelets.push_back(std::move(ids));
   }
 
-  // Neighbours: L is left of A when most of L's lanelets are adjacentLeft (drivingDir same) of
-  // one of A's lanelets, counting both directions of the reference (a.adjacentLeft = l or
-  // l.adjacentRight = a).
+  // Neighbours: L is left of A when the lanelets of L that are adjacentLeft (drivingDir same)
+  // of one of A's lanelets make up more than half of L's length, counting both directions of
+  // the reference (a.adjacentLeft = l or l.adjacentRight = a). Lengths, not lanelet counts: an
+  // on-ramp of three lanelets is adjacent along its long middle one only (USA_US101-22, -25,
+  // -26, -28: 1 of 3 or 1 of 2 lanelets, but about two thirds of the length), and with counts
+  // it had no neighbour, so every recorded lane change onto or off it could not be planned.
   const std::size_t n = chains.size();
+  std::vector<double> lanelet_length(ls.size(), 0.0);
+  for (std::size_t i = 0; i < ls.size(); ++i) {
+    // The mean of the two bounds' lengths: the centre line's length up to the resampling.
+    lanelet_length[i] = 0.5 * (cumulative(ls[i].left).back() + cumulative(ls[i].right).back());
+  }
+  std::vector<double> lane_length(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t li : chains[k]) lane_length[k] += lanelet_length[li];
   std::vector<std::vector<std::set<std::size_t>>> left_of(n, std::vector<std::set<std::size_t>>(n));  // [A][L] lanelets of L
   for (std::size_t i = 0; i < ls.size(); ++i) {
     const std::size_t lane_i = static_cast<std::size_t>(lane_of[i]);
@@ -257,19 +268,21 @@ void build_lanes(RecordedScene& scene) {
   struct Pair {
     std::size_t a, l;
     double fraction;
-    std::size_t score;
+    double length;
   };
   std::vector<Pair> pairs;
   for (std::size_t a = 0; a < n; ++a) {
     for (std::size_t l = 0; l < n; ++l) {
-      const std::size_t score = left_of[a][l].size();
-      if (score == 0 || 2 * score <= chains[l].size()) continue;
-      pairs.push_back({a, l, static_cast<double>(score) / static_cast<double>(chains[l].size()), score});
+      if (left_of[a][l].empty() || !(lane_length[l] > 0.0)) continue;
+      double length = 0.0;
+      for (std::size_t li : left_of[a][l]) length += lanelet_length[li];
+      if (!(2.0 * length > lane_length[l])) continue;
+      pairs.push_back({a, l, length / lane_length[l], length});
     }
   }
   std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
     if (x.fraction != y.fraction) return x.fraction > y.fraction;
-    if (x.score != y.score) return x.score > y.score;
+    if (x.length != y.length) return x.length > y.length;
     if (x.a != y.a) return x.a < y.a;
     return x.l < y.l;
   });

@@ -110,6 +110,59 @@ TEST(CommonRoadFixture, Neighbours) {
   EXPECT_FALSE(s.road.validate().has_value()) << *s.road.validate();
 }
 
+// A straight through lane (y 3.5..7) of three lanelets, x 0-50, 50-250, 250-300, and on its
+// right a lane (y 0..3.5) of three lanelets over the same stations of which only the long middle
+// one is adjacent (an on-ramp joining and leaving: US-101 scenes 22, 25, 26, 28 have this).
+// `short_piece`: the ramp is instead adjacent along its first 50 m only.
+std::string ramp_scene(bool short_piece) {
+  const auto lanelet = [](int id, double x0, double x1, double y0, double y1, int pred, int succ,
+                          const std::string& adjacency) {
+    std::string s = "<lanelet id=\"" + std::to_string(id) + "\">";
+    s += "<leftBound><point><x>" + std::to_string(x0) + "</x><y>" + std::to_string(y1) + "</y></point><point><x>" +
+         std::to_string(x1) + "</x><y>" + std::to_string(y1) + "</y></point></leftBound>";
+    s += "<rightBound><point><x>" + std::to_string(x0) + "</x><y>" + std::to_string(y0) + "</y></point><point><x>" +
+         std::to_string(x1) + "</x><y>" + std::to_string(y0) + "</y></point></rightBound>";
+    if (pred >= 0) s += "<predecessor ref=\"" + std::to_string(pred) + "\"/>";
+    if (succ >= 0) s += "<successor ref=\"" + std::to_string(succ) + "\"/>";
+    return s + adjacency + "</lanelet>";
+  };
+  const std::string ramp_first = short_piece ? "<adjacentLeft ref=\"1\" drivingDir=\"same\"/>" : "";
+  const std::string ramp_middle = short_piece ? "" : "<adjacentLeft ref=\"2\" drivingDir=\"same\"/>";
+  const std::string through_first = short_piece ? "<adjacentRight ref=\"11\" drivingDir=\"same\"/>" : "";
+  const std::string through_middle = short_piece ? "" : "<adjacentRight ref=\"12\" drivingDir=\"same\"/>";
+  std::string text = "<commonRoad benchmarkID=\"TEST_ramp\" commonRoadVersion=\"2020a\" timeStepSize=\"0.1\">";
+  text += lanelet(1, 0, 50, 3.5, 7, -1, 2, through_first);
+  text += lanelet(2, 50, 250, 3.5, 7, 1, 3, through_middle);
+  text += lanelet(3, 250, 300, 3.5, 7, 2, -1, "");
+  text += lanelet(11, 0, 50, 0, 3.5, -1, 12, ramp_first);
+  text += lanelet(12, 50, 250, 0, 3.5, 11, 13, ramp_middle);
+  text += lanelet(13, 250, 300, 0, 3.5, 12, -1, "");
+  return text + "</commonRoad>";
+}
+
+TEST(CommonRoadNeighbours, RampAdjacentAlongMostOfItsLengthIsANeighbour) {
+  // One of three lanelets, but 200 of 300 m: the lanes are neighbours (a lane change between
+  // them is an ordinary manoeuvre of the recorded traffic).
+  auto r = parse_commonroad(ramp_scene(false), "ramp", raw());
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->road.lanes.size(), 2u);
+  ASSERT_EQ(r->lane_lanelets[0], (std::vector<int>{1, 2, 3}));
+  ASSERT_EQ(r->lane_lanelets[1], (std::vector<int>{11, 12, 13}));
+  EXPECT_EQ(r->road.lanes[0].right, 1);
+  EXPECT_EQ(r->road.lanes[1].left, 0);
+  EXPECT_EQ(r->road.lanes[0].left, -1);
+  EXPECT_EQ(r->road.lanes[1].right, -1);
+}
+
+TEST(CommonRoadNeighbours, AdjacentAlongAShortPieceOnlyIsNoNeighbour) {
+  // 50 of 300 m: not neighbours (the other half of the rule).
+  auto r = parse_commonroad(ramp_scene(true), "ramp", raw());
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->road.lanes.size(), 2u);
+  EXPECT_EQ(r->road.lanes[0].right, -1);
+  EXPECT_EQ(r->road.lanes[1].left, -1);
+}
+
 TEST(CommonRoadFixture, ObstaclesAndStatesSortedByStep) {
   const RecordedScene s = load_fixture();
   ASSERT_EQ(s.vehicles.size(), 2u);
@@ -401,6 +454,27 @@ TEST(CommonRoadShipped, EveryFileLoads) {
   }
   std::printf("  slowest parse: %.2f ms\n", worst_ms);
   EXPECT_LT(worst_ms, 1000.0);  // generous: a loaded CI machine; typical is a few ms
+}
+
+TEST(CommonRoadShipped, OnRampOfScene22IsTheRightNeighbourOfTheThroughLane) {
+  // Lanelets 21, 20, 19 (an on-ramp adjacent to through lanelet 52 along lanelet 20 only, about
+  // two thirds of its length): recorded vehicles change lanes between the two.
+  const fs::path file = fs::path(ASVP_SHARED_DATA_DIR) / "commonroad-us101" / "USA_US101-22_1_T-1.xml";
+  std::error_code ec;
+  if (!fs::exists(file, ec)) GTEST_SKIP() << "no shared data at " << ASVP_SHARED_DATA_DIR;
+  auto r = load_commonroad(file.string());
+  ASSERT_TRUE(r) << r.error().message;
+  int ramp = -1;
+  int through = -1;
+  for (std::size_t k = 0; k < r->lane_lanelets.size(); ++k) {
+    const auto& ids = r->lane_lanelets[k];
+    if (std::find(ids.begin(), ids.end(), 20) != ids.end()) ramp = static_cast<int>(k);
+    if (std::find(ids.begin(), ids.end(), 52) != ids.end()) through = static_cast<int>(k);
+  }
+  ASSERT_GE(ramp, 0);
+  ASSERT_GE(through, 0);
+  EXPECT_EQ(r->road.lanes[static_cast<std::size_t>(ramp)].left, through);
+  EXPECT_EQ(r->road.lanes[static_cast<std::size_t>(through)].right, ramp);
 }
 
 TEST(CommonRoadShipped, LanesHaveNeighboursAndTheProblemExists) {
