@@ -115,6 +115,14 @@ struct PlannerParams {
   /// Cost counted for every layer a sequence lacks against the full horizon when behaviours
   /// are compared (a missing layer counts as fully blocked) [-].
   double missing_layer_cost = 1.0;
+  /// Which lane-change sequence the search returns. true: among the paths that end in the
+  /// target lane at the deepest reachable layer, those with the earliest switch layer, of
+  /// them the least-cost one. false = the paper: the least-cost path over every switch layer.
+  /// Re-planned every cycle, the least-cost path keeps the switch at the same layer relative
+  /// to now whenever the current lane is freer than the target lane (each C edge is cheaper
+  /// than the target-lane edge it replaces), so the crossing is put off cycle after cycle and
+  /// the ego drifts to its lane's edge and back (US-101 open loop, docs/results.md).
+  bool earliest_lane_change_switch = true;
   /// Use the lateral reachability of the ego: for the C voxels' lateral bounds and for the
   /// lane-change edges of the graph (false = STV: lane corridors only, any switch time).
   bool lateral_reachability = true;

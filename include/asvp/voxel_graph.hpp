@@ -87,14 +87,20 @@ struct VoxelSequence {
 /// Exact least-cost sequence per behaviour by dynamic programming over the layered DAG. A
 /// sequence ends in the deepest layer that has a reachable node of the behaviour's lane
 /// (the horizon is cut there). Ties go to the lower voxel index. nullopt = no such path.
+/// `earliest_switch` (PlannerParams::earliest_lane_change_switch): a lane change takes, of the
+/// paths ending at that depth, those with the earliest switch layer, and of them the least
+/// cost; false = the least cost over every switch layer (the paper).
 [[nodiscard]] std::array<std::optional<VoxelSequence>, 3> search_sequences(
-    const VoxelSet& voxels, const VoxelGraph& graph);
+    const VoxelSet& voxels, const VoxelGraph& graph, bool earliest_switch = false);
 
 /// Scratch storage of search_sequences_into(), kept by the caller between cycles. Its contents
 /// between calls are unspecified; only its capacity carries over.
 struct SequenceWorkspace {
   std::vector<std::vector<double>> best; ///< Least cost per layer and voxel (DP table).
   std::vector<std::vector<int>> via;     ///< Best parent per layer and voxel.
+  /// The same for the target-lane voxels of a lane change with a given switch layer.
+  std::vector<std::vector<double>> switch_best;
+  std::vector<std::vector<int>> switch_via; ///< Best parent of those.
   /// Per behaviour, the sequence storage of a behaviour that found no sequence (an empty
   /// optional cannot keep it), handed back when it finds one again.
   std::array<VoxelSequence, 3> spare;
@@ -107,6 +113,6 @@ struct SequenceWorkspace {
 /// @pre `graph` built from `voxels` (build_voxel_graph() / build_voxel_graph_into()).
 void search_sequences_into(const VoxelSet& voxels, const VoxelGraph& graph,
                            std::array<std::optional<VoxelSequence>, 3>& out,
-                           SequenceWorkspace& workspace);
+                           SequenceWorkspace& workspace, bool earliest_switch = false);
 
 }  // namespace asvp

@@ -302,6 +302,7 @@ void bind_params(py::module_& m) {
       .ASVP_RW(PlannerParams, lane_change_penalty)
       .ASVP_RW(PlannerParams, missing_layer_cost)
       .ASVP_RW(PlannerParams, lateral_reachability)
+      .ASVP_RW(PlannerParams, earliest_lane_change_switch)
       .ASVP_RW(PlannerParams, tail_removal)
       .ASVP_RW(PlannerParams, min_layers)
       .ASVP_RW(PlannerParams, agent_range)

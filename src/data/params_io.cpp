@@ -94,6 +94,7 @@ const std::vector<Field>& fields() {
       {"front_agent", &PlannerParams::front_agent},
       {"lane_change_cost_cutoff", &PlannerParams::lane_change_cost_cutoff},
       {"lane_change_penalty", &PlannerParams::lane_change_penalty},
+      {"earliest_lane_change_switch", &PlannerParams::earliest_lane_change_switch},
       {"missing_layer_cost", &PlannerParams::missing_layer_cost},
       {"lateral_reachability", &PlannerParams::lateral_reachability},
       {"tail_removal", &PlannerParams::tail_removal},

@@ -740,7 +740,8 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
     t = Clock::now();
     build_voxel_graph_into(result.voxels, scene, params, result.graph, ws.graph);
     const auto& sequences = ws.sequences;
-    search_sequences_into(result.voxels, result.graph, ws.sequences, ws.sequence_search);
+    search_sequences_into(result.voxels, result.graph, ws.sequences, ws.sequence_search,
+                          params.earliest_lane_change_switch);
     result.timing.graph_us = micros_since(t);
 
     const int full_layers = static_cast<int>(result.voxels.layers.size());

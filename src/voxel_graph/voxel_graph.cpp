@@ -115,10 +115,11 @@ void build_voxel_graph_into(const VoxelSet& voxels, const Scene& scene,
 }
 
 std::array<std::optional<VoxelSequence>, 3> search_sequences(const VoxelSet& voxels,
-                                                             const VoxelGraph& graph) {
+                                                             const VoxelGraph& graph,
+                                                             bool earliest_switch) {
   std::array<std::optional<VoxelSequence>, 3> result;
   SequenceWorkspace workspace;
-  search_sequences_into(voxels, graph, result, workspace);
+  search_sequences_into(voxels, graph, result, workspace, earliest_switch);
   return result;
 }
 
@@ -137,11 +138,68 @@ VoxelSequence& engage(std::optional<VoxelSequence>& slot, VoxelSequence& spare) 
   return *slot;
 }
 
+// The least-cost path to a `lane` voxel of layer `depth` among those with the earliest switch
+// layer, into `seq` (behaviour left to the caller). ws.best / ws.via must hold the DP of
+// search_sequences_into(): a C voxel takes only C parents, so its entries are the least cost
+// over C-only paths, the prefix of every lane change switching after it. For each switch layer
+// k from 0 on, a DP over the target-lane voxels of layers k+1 .. depth entered from C voxels of
+// layer k only; the first k that reaches `depth` wins. Ties as in the main DP (lower index).
+bool earliest_switch_path(const VoxelSet& voxels, const VoxelGraph& graph, LaneTag lane,
+                          std::size_t depth, SequenceWorkspace& ws, VoxelSequence& seq) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  auto& best = ws.switch_best;
+  auto& via = ws.switch_via;
+  if (best.size() < depth + 1) best.resize(depth + 1);
+  if (via.size() < depth + 1) via.resize(depth + 1);
+  for (std::size_t i = 0; i <= depth; ++i) {
+    detail::reserve_rounded(best[i], voxels.layers[i].voxels.size());
+    detail::reserve_rounded(via[i], voxels.layers[i].voxels.size());
+  }
+  for (std::size_t k = 0; k < depth; ++k) {
+    for (std::size_t i = k + 1; i <= depth; ++i) {
+      const auto& layer = voxels.layers[i].voxels;
+      const auto& previous = voxels.layers[i - 1].voxels;
+      best[i].assign(layer.size(), kInf);
+      via[i].assign(layer.size(), -1);
+      for (std::size_t j = 0; j < layer.size(); ++j) {
+        if (layer[j].lane != lane) continue;
+        for (const VoxelEdge& e : graph.parents[i][j]) {
+          const bool from_current = previous[e.parent].lane == LaneTag::kCurrent;
+          if (from_current != (i == k + 1)) continue;  // the switch exactly between k and k+1
+          const double c = from_current ? ws.best[i - 1][e.parent] : best[i - 1][e.parent];
+          if (c == kInf) continue;
+          const double total = c + e.cost;
+          if (total < best[i][j]) {
+            best[i][j] = total;
+            via[i][j] = e.parent;
+          }
+        }
+      }
+    }
+    int pick = -1;
+    for (std::size_t j = 0; j < best[depth].size(); ++j) {
+      if (voxels.layers[depth].voxels[j].lane != lane || best[depth][j] == kInf) continue;
+      if (pick < 0 || best[depth][j] < best[depth][pick]) pick = static_cast<int>(j);
+    }
+    if (pick < 0) continue;
+    seq.cost = best[depth][pick];
+    seq.switch_layer = static_cast<int>(k);
+    seq.voxels.assign(depth + 1, -1);
+    int j = pick;
+    for (std::size_t i = depth + 1; i-- > 0;) {
+      seq.voxels[i] = j;
+      if (i > 0) j = i > k ? via[i][j] : ws.via[i][j];
+    }
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void search_sequences_into(const VoxelSet& voxels, const VoxelGraph& graph,
                            std::array<std::optional<VoxelSequence>, 3>& result,
-                           SequenceWorkspace& ws) {
+                           SequenceWorkspace& ws, bool earliest_switch) {
   const std::size_t n = voxels.layers.size();
   if (n == 0 || graph.root < 0 || graph.parents.size() != n) {
     for (int b = 0; b < 3; ++b) park(result[b], ws.spare[b]);
@@ -186,6 +244,12 @@ void search_sequences_into(const VoxelSet& voxels, const VoxelGraph& graph,
         if (pick < 0 || best[depth][j] < best[depth][pick]) pick = static_cast<int>(j);
       }
       if (pick < 0) continue;
+      if (earliest_switch && b != Behavior::kKeep && depth > 0 &&
+          earliest_switch_path(voxels, graph, lane, depth, ws, engage(result[bi], ws.spare[bi]))) {
+        result[bi]->behavior = b;
+        found = true;
+        break;
+      }
       VoxelSequence& seq = engage(result[bi], ws.spare[bi]);
       seq.behavior = b;
       seq.cost = best[depth][pick];

@@ -72,6 +72,9 @@ std::vector<std::pair<std::string, PlannerParams>> variants() {
   PlannerParams hard;
   hard.front_agent = FrontAgentMode::kHardDistance;
   v.emplace_back("hard-front", hard);
+  PlannerParams least_cost_switch;  // the paper's lane-change switch
+  least_cost_switch.earliest_lane_change_switch = false;
+  v.emplace_back("least-cost-switch", least_cost_switch);
   return v;
 }
 
@@ -216,7 +219,7 @@ TEST(FastPath, PlanningCyclesAreBitIdenticalToTheReferenceCycle) {
       if (built.status != Status::kSuccess) continue;
       const VoxelSet voxels = generate_voxels(built.scene, knots, params);
       const VoxelGraph graph = build_voxel_graph(voxels, built.scene, params);
-      const auto sequences = search_sequences(voxels, graph);
+      const auto sequences = search_sequences(voxels, graph, params.earliest_lane_change_switch);
       if (fast.braking_reserve) {
         // The keep candidate is the reserve pass's: the first level (of three equal steps to
         // emergency_decel / emergency_jerk) planning the whole horizon, else the furthest.

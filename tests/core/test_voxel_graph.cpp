@@ -204,6 +204,111 @@ TEST(VoxelGraph, DynamicProgrammingMatchesBruteForceOnRandomGraphs) {
   }
 }
 
+// The switch layer of a path: the last layer still in C (-1 if it never leaves C).
+int switch_of(const RandomGraph& g, const std::vector<int>& p) {
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    if (g.set.layers[i].voxels[p[i]].lane == LaneTag::kCurrent &&
+        g.set.layers[i + 1].voxels[p[i + 1]].lane != LaneTag::kCurrent) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+TEST(VoxelGraph, EarliestSwitchMatchesBruteForceOnRandomGraphs) {
+  // Lane changes: the deepest layer as before, then the earliest switch, then the least cost.
+  int differs = 0;  // trials where the rule changes the switch (the test must exercise it)
+  for (std::uint64_t seed : {5u, 6u, 11u}) {
+    std::mt19937_64 rng(seed);
+    for (int trial = 0; trial < 500; ++trial) {
+      const RandomGraph g = random_graph(rng);
+      std::vector<std::pair<double, std::vector<int>>> paths;
+      std::vector<int> path(g.set.layers.size(), -1);
+      enumerate(g, 0, 0, 0.0, path, paths);
+      const auto plain = search_sequences(g.set, g.graph);
+      const auto seqs = search_sequences(g.set, g.graph, true);
+      ASSERT_EQ(seqs[0].has_value(), plain[0].has_value());
+      if (seqs[0]) {
+        EXPECT_EQ(seqs[0]->voxels, plain[0]->voxels);  // lane keeping unchanged
+      }
+      for (Behavior b : {Behavior::kLeft, Behavior::kRight}) {
+        const LaneTag lane = target_lane(b);
+        int deepest = -1;
+        int earliest = -1;
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto& [cost, p] : paths) {
+          const int depth = static_cast<int>(p.size()) - 1;
+          if (g.set.layers[depth].voxels[p.back()].lane != lane) continue;
+          const int k = switch_of(g, p);
+          if (depth > deepest || (depth == deepest && (k < earliest || (k == earliest && cost < best)))) {
+            deepest = depth;
+            earliest = k;
+            best = cost;
+          }
+        }
+        const auto& seq = seqs[static_cast<int>(b)];
+        ASSERT_EQ(seq.has_value(), deepest >= 0) << "seed " << seed << " trial " << trial;
+        if (!seq) continue;
+        ASSERT_EQ(static_cast<int>(seq->voxels.size()), deepest + 1);
+        EXPECT_EQ(seq->switch_layer, earliest) << "seed " << seed << " trial " << trial;
+        EXPECT_NEAR(seq->cost, best, 1e-12);
+        EXPECT_EQ(switch_of(g, seq->voxels), seq->switch_layer);
+        double sum = 0.0;
+        for (std::size_t i = 1; i < seq->voxels.size(); ++i) {
+          bool found = false;
+          for (const VoxelEdge& e : g.graph.parents[i][seq->voxels[i]]) {
+            if (e.parent == seq->voxels[i - 1]) {
+              sum += e.cost;
+              found = true;
+            }
+          }
+          ASSERT_TRUE(found);
+        }
+        EXPECT_NEAR(sum, seq->cost, 1e-12);
+        if (plain[static_cast<int>(b)]->switch_layer != seq->switch_layer) ++differs;
+      }
+    }
+  }
+  EXPECT_GT(differs, 0);
+}
+
+TEST(VoxelGraph, EarliestSwitchTakesTheCostlierEarlyCrossing) {
+  // Layers 0-3; C is free (edges cost 0), the left lane is tighter (edges into L cost 0.5).
+  // Least cost switches as late as possible (C, C, C, L: cost 0.5); the earliest rule crosses
+  // at once (C, L, L, L: cost 1.5).
+  RandomGraph g;
+  g.set.layers.resize(4);
+  for (int i = 0; i < 4; ++i) {
+    for (LaneTag lane : {LaneTag::kCurrent, LaneTag::kLeft}) {
+      if (i == 0 && lane == LaneTag::kLeft) continue;
+      Voxel v;
+      v.layer = i;
+      v.index = static_cast<int>(g.set.layers[i].voxels.size());
+      v.lane = lane;
+      g.set.layers[i].voxels.push_back(v);
+    }
+  }
+  g.graph.root = 0;
+  g.graph.parents.resize(4);
+  g.graph.parents[0].resize(1);
+  for (int i = 1; i < 4; ++i) {
+    g.graph.parents[i].resize(2);
+    g.graph.parents[i][0].push_back({0, 0.0});  // C -> C
+    g.graph.parents[i][1].push_back({0, 0.5});  // C -> L
+    if (i > 1) g.graph.parents[i][1].push_back({1, 0.5});  // L -> L
+  }
+  const auto late = search_sequences(g.set, g.graph);
+  ASSERT_TRUE(late[1].has_value());
+  EXPECT_EQ(late[1]->switch_layer, 2);
+  EXPECT_EQ(late[1]->cost, 0.5);
+  const auto early = search_sequences(g.set, g.graph, true);
+  ASSERT_TRUE(early[1].has_value());
+  EXPECT_EQ(early[1]->switch_layer, 0);
+  EXPECT_EQ(early[1]->voxels, (std::vector<int>{0, 1, 1, 1}));
+  EXPECT_EQ(early[1]->cost, 1.5);
+  EXPECT_FALSE(early[2].has_value());
+}
+
 TEST(VoxelGraph, SearchIsDeterministicUnderTies) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 100; ++trial) {
