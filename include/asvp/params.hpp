@@ -86,6 +86,17 @@ struct PlannerParams {
   /// there froze the ego after an emergency stop (docs/pipeline.md, section 6).
   double curvature_check_min_speed = 3.0;
 
+  /// Predict an agent braking harder than braking_prediction_min_decel (Agent::accel, as
+  /// perceived) to go on braking at that deceleration until it stands, in the voxels, the
+  /// corridor's targets and verification; every other agent keeps the paper's constant speed.
+  /// The constant-speed prediction of a leader braking at 6 m/s^2 moves back every cycle, and
+  /// lets comfortable plans go on until the emergency stop is too late (fault soak seed 5011,
+  /// docs/robustness.md). false = the paper (constant speed for every agent).
+  bool braking_prediction = true;
+  /// Deceleration from which braking_prediction applies [m/s^2] (>= 0): the ego's comfort
+  /// limit a_s_max by default, below which re-planning each cycle at constant speed keeps up.
+  double braking_prediction_min_decel = 2.0;
+
   // --- safety targets
   double response_time = 1.0; ///< T_res: response time kept to the front agent [s].
   double w_front = 0.5;       ///< w_f: weight of the front target in the alpha_s blend [-].

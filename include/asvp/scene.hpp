@@ -39,7 +39,10 @@ struct FrenetAgent {
   int input_index = 0;  ///< Index in PlanningInput::agents.
   double s = 0.0;       ///< Centre arc length at t = 0 [m].
   double d = 0.0;       ///< Centre lateral offset at t = 0 [m].
-  double speed = 0.0;   ///< Speed along s, constant in prediction [m/s].
+  double speed = 0.0;   ///< Speed along s at t = 0 [m/s].
+  /// Acceleration along s in prediction [m/s^2]: 0 = constant speed (the paper), < 0 = braking
+  /// at this until standstill, then standing (PlannerParams::braking_prediction).
+  double accel = 0.0;
   double d_speed = 0.0;      ///< Predicted lateral speed [m/s]; 0 = keeps d.
   double lateral_time = 0.0; ///< How long the lateral motion lasts [s].
   double length = 5.0;  ///< [m]
@@ -52,8 +55,18 @@ struct FrenetAgent {
   /// in at t = 0, the predicted entry time for a lane it moves into.
   std::array<double, 3> lane_from{0.0, 0.0, 0.0};
 
-  /// Centre position at time t under constant-velocity prediction [m].
-  [[nodiscard]] double s_at(double t) const { return s + speed * t; }
+  /// Centre position at time t >= 0 [m]: constant velocity, or braking at accel to a stop.
+  [[nodiscard]] double s_at(double t) const {
+    if (accel < 0.0 && speed > 0.0) {
+      const double u = std::min(t, -speed / accel);  // braking time used by t
+      return s + speed * u + 0.5 * accel * u * u;
+    }
+    return s + speed * t;
+  }
+  /// Speed along s at time t >= 0 [m/s].
+  [[nodiscard]] double speed_at(double t) const {
+    return accel < 0.0 && speed > 0.0 ? std::max(0.0, speed + accel * t) : speed;
+  }
   /// Half the extent of the footprint along s [m].
   [[nodiscard]] double half_extent_s() const {
     return 0.5 * (length * std::abs(std::cos(heading)) + width * std::abs(std::sin(heading)));

@@ -34,6 +34,9 @@ struct Agent {
   double y = 0.0;        ///< [m]
   double heading = 0.0;  ///< [rad]
   double speed = 0.0;    ///< Speed along its heading [m/s] (must be >= 0).
+  /// Acceleration along its heading as perceived [m/s^2]; 0 = not known. Only braking harder
+  /// than PlannerParams::braking_prediction_min_decel changes the prediction.
+  double accel = 0.0;
   double length = 5.0;   ///< Footprint length [m].
   double width = 2.0;    ///< Footprint width [m].
   /// Lane index in Road::lanes if known, -1 to let the planner assign lanes by overlap.
@@ -44,7 +47,8 @@ struct Agent {
 struct PlanningInput {
   Road road;                       ///< The lanes around the ego.
   EgoState ego;                    ///< The ego vehicle.
-  std::vector<Agent> agents;       ///< Everyone else; predicted at constant speed along its lane.
+  std::vector<Agent> agents;       ///< Everyone else; predicted at constant speed along its lane
+                                   ///< (hard braking: PlannerParams::braking_prediction).
   /// Lane index the caller wants the ego in (a route or a target lane); nullopt = no preference.
   std::optional<int> desired_lane;
 };

@@ -133,23 +133,23 @@ void build_corridor_into(const VoxelSet& voxels, const VoxelSequence& sequence, 
       const FrenetAgent& f = scene.agents[seg.front_agent];
       const double gap = 0.5 * scene.ego_length + f.half_extent_s() + params.safety_buffer;
       const double gamma_f =
-          front_target(f.s_at(seg.lt), gap, f.speed, v0, a_max, params.response_time);
+          front_target(f.s_at(seg.lt), gap, f.speed_at(seg.lt), v0, a_max, params.response_time);
       double alpha = gamma_f;
       if (seg.rear_agent >= 0) {
         const FrenetAgent& r = scene.agents[seg.rear_agent];
         const double rear_gap = 0.5 * scene.ego_length + r.half_extent_s() + params.safety_buffer;
         const double gamma_r =
-            rear_target(r.s_at(seg.ut), rear_gap, r.speed, v0, a_max, params.response_time, dt);
+            rear_target(r.s_at(seg.ut), rear_gap, r.speed_at(seg.ut), v0, a_max, params.response_time, dt);
         if (gamma_r > gamma_f) {
           const double wsum = params.w_front + params.w_rear;
           alpha = (params.w_front * gamma_f + params.w_rear * gamma_r) / wsum;
         }
       }
       seg.alpha_s = alpha;
-      seg.beta_s = f.speed;
+      seg.beta_s = f.speed_at(seg.ut);
       // STV's hard bound: keep a time headway of T_res at the front agent's speed, at the
       // front agent's position at the start of the segment (constant within a voxel).
-      seg.hard_front_limit = f.s_at(seg.lt) - gap - f.speed * params.response_time;
+      seg.hard_front_limit = f.s_at(seg.lt) - gap - f.speed_at(seg.lt) * params.response_time;
     } else {
       seg.alpha_s = seg.s.hi;
       seg.beta_s = std::min(params.v_max, v0 + a_max * seg.ut);

@@ -287,14 +287,15 @@ void build_scene_into(const PlanningInput& input, const PlannerParams& params, S
     const auto agent_name = [&] {
       return "agents[" + std::to_string(i) + "] (id " + std::to_string(a.id) + ")";
     };
-    const double values[6] = {a.x, a.y, a.heading, a.speed, a.length, a.width};
-    const char* names[6] = {"x", "y", "heading", "speed", "length", "width"};
-    for (int k = 0; k < 6; ++k) {
+    const double values[7] = {a.x, a.y, a.heading, a.speed, a.length, a.width, a.accel};
+    const char* names[7] = {"x", "y", "heading", "speed", "length", "width", "accel"};
+    for (int k = 0; k < 7; ++k) {
       if (!finite(values[k])) {
         return fail(Status::kInvalidAgent, agent_name() + "." + names[k] + " = " +
                                                number(values[k]) + ": must be finite");
       }
-      const double limit[6] = {kMaxPosition, kMaxPosition, 1e6, kMaxSpeed, kMaxFootprint, kMaxFootprint};
+      const double limit[7] = {kMaxPosition, kMaxPosition, 1e6, kMaxSpeed, kMaxFootprint, kMaxFootprint,
+                               kMaxAcceleration};
       if (std::abs(values[k]) > limit[k]) {
         return fail(Status::kInvalidAgent, agent_name() + "." + names[k] + " = " + number(values[k]) +
                                                ": |value| must be <= " + number(limit[k]));
@@ -324,6 +325,10 @@ void build_scene_into(const PlanningInput& input, const PlannerParams& params, S
     f.s = p->s;
     f.d = p->d;
     f.speed = a.speed * std::cos(rel) / one_minus_kd;
+    if (params.braking_prediction && a.accel <= -params.braking_prediction_min_decel && a.accel < 0.0 &&
+        f.speed > 0.0) {
+      f.accel = a.accel * std::cos(rel) / one_minus_kd;
+    }
     f.length = a.length;
     f.width = a.width;
     f.heading = rel;
