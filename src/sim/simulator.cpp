@@ -235,6 +235,9 @@ SimSnapshot Simulator::snapshot() const {
   snap.speed_limit = config_.speed_limit;
   snap.sim_dt = dt();
   snap.plan_period = config_.steps_per_plan() * dt();
+  snap.perception_range = config_.perception_range;
+  snap.see_behind = config_.see_behind;
+  snap.hidden_behind = config_.hidden_behind;
   const SimVehicle& me = ego();
   snap.ego = PerceivedVehicle{me.id, me.state, me.length, me.width, me.lane};
   for (std::size_t j = 1; j < vehicles_.size(); ++j) {
@@ -275,12 +278,15 @@ bool Simulator::perceived(const SimVehicle& v, PerceivedVehicle& out) const {
   return true;
 }
 
+namespace {
+double longitudinal_speed_of(const VehicleState& s) { return s.speed * std::cos(course(s)); }
+}  // namespace
+
 void Simulator::apply_scripted_faults() {
   const FaultInjection& f = config_.faults;
   const double now = time();
   const SimVehicle& me = vehicles_.front();
   if (!cut_in_done_ && f.cut_in_time >= 0.0 && now >= f.cut_in_time) {
-    cut_in_done_ = true;
     SimVehicle v;
     int max_id = 0;
     for (const SimVehicle& other : vehicles_) max_id = std::max(max_id, other.id);
@@ -292,29 +298,46 @@ void Simulator::apply_scripted_faults() {
     v.state.speed = std::max(0.0, me.state.speed * std::cos(course(me.state)) + f.cut_in_speed_offset);
     v.target_speed = v.state.speed;
     v.delta = 0.5 * (config_.idm.delta_min + config_.idm.delta_max);
-    // A free neighbour lane: left first, then right; an occupied left lane when neither is free.
+    // A neighbour lane is free when the new vehicle lands there without running into anyone:
+    // no vehicle in (or heading into) that lane closer than kCutInClearance ahead, and behind,
+    // kCutInClearance plus what a faster follower needs to match its speed at the IDM's
+    // comfortable deceleration. Placed next to a vehicle, the cut-in vehicle was rammed at once
+    // (seed 5008 of the fault soak: 0.1 m behind a follower 1.7 m/s faster) and the two crashed
+    // vehicles, braking at v / 1 s, slid into the ego lane: a crash ahead, not the scripted cut-in.
+    constexpr double kCutInClearance = 2.0;  // [m]
     const auto free_at = [&](int lane) {
       for (std::size_t j = 1; j < vehicles_.size(); ++j) {
         const SimVehicle& o = vehicles_[j];
-        if (o.lane == lane && std::abs(o.state.x - v.state.x) < 0.5 * (o.length + v.length) + 2.0) return false;
+        if (o.lane != lane && o.target_lane != lane) continue;
+        const double half = 0.5 * (o.length + v.length);
+        const double dx = o.state.x - v.state.x;
+        if (dx >= 0.0) {
+          if (dx - half < kCutInClearance) return false;
+        } else {
+          const double closing = std::max(0.0, longitudinal_speed_of(o.state) - v.state.speed);
+          if (-dx - half < kCutInClearance + closing * closing / (2.0 * config_.idm.b_comfort)) return false;
+        }
       }
       return true;
     };
-    int lane = me.lane;
+    int lane = -1;
     const int left = me.lane + 1;
     const int right = me.lane - 1;
     if (left < config_.lanes && free_at(left)) lane = left;
     else if (right >= 0 && free_at(right)) lane = right;
-    else if (left < config_.lanes) lane = left;
-    else if (right >= 0) lane = right;
-    v.lane = lane;
-    v.state.y = config_.lane_centre(lane);
-    v.target_lane = me.lane;
-    v.keep_target_lane = true;
-    vehicles_.push_back(v);  // appended: the contact pairs (indices) stay valid
-    fault_events_.cut_in_id = v.id;
-    fault_events_.cut_in_at = now;
-    fault_events_.cut_in_lane = lane;
+    else if (left >= config_.lanes && right < 0) lane = me.lane;  // one lane: it appears ahead in it
+    // Neither neighbour lane free: the cut-in waits for the first step at which one is.
+    if (lane >= 0) {
+      cut_in_done_ = true;
+      v.lane = lane;
+      v.state.y = config_.lane_centre(lane);
+      v.target_lane = me.lane;
+      v.keep_target_lane = true;
+      vehicles_.push_back(v);  // appended: the contact pairs (indices) stay valid
+      fault_events_.cut_in_id = v.id;
+      fault_events_.cut_in_at = now;
+      fault_events_.cut_in_lane = lane;
+    }
   }
   if (!brake_done_ && f.brake_time >= 0.0 && now >= f.brake_time) {
     brake_done_ = true;

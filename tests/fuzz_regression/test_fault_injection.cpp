@@ -153,6 +153,59 @@ TEST(FaultInjection, LateCutInAppearsAheadAndMovesIntoTheEgoLane) {
   EXPECT_EQ(v->lane, 1);
 }
 
+// Both neighbour lanes taken where the cut-in vehicle would land: it waits until one is free
+// instead of being placed next to a vehicle (fault soak seed 5008: placed 0.1 m ahead of a
+// faster follower, rammed at once, and the two crashed vehicles slid into the ego lane).
+TEST(FaultInjection, CutInWaitsForAFreeNeighbourLane) {
+  SimConfig c = base_config();
+  c.faults.cut_in_time = 0.0;
+  c.faults.cut_in_gap = 9.0;
+  const auto vehicle = [&](int id, double x, int lane, double speed) {
+    SimVehicle v;
+    v.id = id;
+    v.state.x = x;
+    v.state.y = c.lane_centre(lane);
+    v.state.speed = speed;
+    v.target_speed = speed;
+    v.lane = lane;
+    v.target_lane = lane;
+    v.length = c.vehicle_length;
+    v.width = c.vehicle_width;
+    v.geometry = asvp::sim::BicycleGeometry{c.vehicle_length, 0.5 * c.vehicle_length};
+    return v;
+  };
+  SimVehicle ego = vehicle(0, 0.0, 1, 15.0);
+  ego.length = c.ego_length;
+  ego.width = c.ego_width;
+  ego.geometry = c.ego_geometry;
+  // The landing spot is x = 2.5 + 9 + 2.5 = 14. Left: a vehicle 1 m behind it, faster (it
+  // drives away ahead at 25 m/s); right: one level with it at the ego's speed, then slower.
+  Simulator sim(c, {ego, vehicle(1, 13.0, 2, 25.0), vehicle(2, 14.0, 0, 15.0)});
+  sim.step();
+  EXPECT_EQ(sim.fault_events().cut_in_id, -1) << "placed next to another vehicle";
+  EXPECT_EQ(sim.vehicles().size(), 3u);
+  int steps = 1;
+  while (sim.fault_events().cut_in_id < 0 && steps < 50) {
+    sim.step();
+    ++steps;
+  }
+  const auto& ev = sim.fault_events();
+  ASSERT_GE(ev.cut_in_id, 3);
+  EXPECT_GT(ev.cut_in_at, 0.0);
+  // Placed in a lane whose vehicle is now clear of it: more than 2 m between the bumpers.
+  const SimVehicle* v = find(sim, ev.cut_in_id);
+  ASSERT_NE(v, nullptr);
+  for (const auto& o : sim.vehicles()) {
+    if (o.id == 0 || o.id == v->id || o.lane != ev.cut_in_lane) continue;
+    EXPECT_GT(std::abs(o.state.x - v->state.x) - 0.5 * (o.length + v->length), 2.0) << o.id;
+  }
+  // And nobody but possibly the (uncommanded) ego runs into it.
+  for (int k = 0; k < 25; ++k) sim.step();
+  for (const auto& col : sim.collisions()) {
+    EXPECT_FALSE(col.a != 0 && (col.a == v->id || col.b == v->id)) << col.a << "-" << col.b << " at " << col.time;
+  }
+}
+
 TEST(FaultInjection, LeaderBrakesAtTheConfiguredDecelerationToAStop) {
   SimConfig c = base_config();
   c.vehicles = 0;

@@ -52,7 +52,11 @@ struct FaultInjection {
   /// When a cut-in vehicle appears (< 0: never) [s]. It is placed in the lane left of the ego
   /// (right when that does not exist or is occupied there; the ego lane on a one-lane road),
   /// cut_in_gap ahead of the ego's front bumper, and steers into the ego lane at once; MOBIL
-  /// does not abort its lane change.
+  /// does not abort its lane change. A lane is occupied there when a vehicle in it (or heading
+  /// into it) is less than 2 m ahead of the new vehicle, or less than 2 m plus dv^2 / (2
+  /// idm.b_comfort) behind it (dv: how much faster that follower is). When both neighbour
+  /// lanes are occupied, the cut-in waits for the first step at which one is free
+  /// (FaultEvents::cut_in_at is then later than cut_in_time).
   double cut_in_time = -1.0;
   double cut_in_gap = 9.0;           ///< Ego front bumper to its rear bumper [m] (>= 0).
   double cut_in_speed_offset = -2.0; ///< Its speed minus the ego's (clamped at 0) [m/s].
@@ -193,6 +197,11 @@ struct SimSnapshot {
   double sim_dt = 0.2;       ///< Simulation step [s].
   PerceivedVehicle ego;      ///< The ego.
   std::vector<PerceivedVehicle> agents; ///< Perceived others, in id order.
+  // The field of view `agents` was taken from (SimConfig's perception settings), so that a
+  // tracker can tell a vehicle that left it from one that was missed (dropped) inside it.
+  double perception_range = 100.0; ///< Vehicles with |x - x_ego| above this are not seen [m].
+  bool see_behind = true;          ///< False: vehicles more than hidden_behind behind are not seen.
+  double hidden_behind = 10.0;     ///< [m]
 };
 
 /// What the ego does during the planning period that starts now.
