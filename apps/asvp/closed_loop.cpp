@@ -22,6 +22,7 @@
 #include "asvp/data/methods.hpp"
 #include "asvp/eval/closed_loop.hpp"
 #include "commands.hpp"
+#include "fault_options.hpp"
 
 namespace asvp::cli {
 
@@ -48,6 +49,8 @@ struct ClosedLoopOptions {
   std::string log_voxels = "all";
   bool continue_after_collision = false;
   bool quiet = false;
+  FaultOptions faults;  // as `asvp soak --faults`, seeded by each run's seed
+  int track_hold = eval::ClosedLoopConfig{}.track_hold_cycles;
 };
 
 // Redraws a progress bar on stderr until `stop`.
@@ -94,6 +97,23 @@ int run_method(const ClosedLoopOptions& o, const std::string& method, const std:
   config.sim.plan_hz = o.plan_hz;
   config.sim.collision_policy =
       o.continue_after_collision ? sim::CollisionPolicy::kContinue : sim::CollisionPolicy::kStop;
+  if (o.track_hold < 0) {
+    std::fprintf(stderr, "asvp closed-loop: --track-hold must be >= 0\n");
+    return kExitBadInput;
+  }
+  config.track_hold_cycles = o.track_hold;
+  {
+    FaultOptions faults = o.faults;
+    if (const auto error = faults.parse()) {
+      std::fprintf(stderr, "asvp closed-loop: %s\n", error->c_str());
+      return kExitBadInput;
+    }
+    // The faults of a soak run: each run's seed draws its noise and drop-outs.
+    faults.apply_perception(config.sim.faults, o.seed);
+    config.fault_seed_per_run = true;
+    if (faults.cutin) config.sim.faults.cut_in_time = faults.event_time;
+    if (faults.brake) config.sim.faults.brake_time = faults.event_time;
+  }
   if (!config.planner_params()) {
     std::fprintf(stderr, "asvp closed-loop: unknown --method '%s'\n", method.c_str());
     return kExitBadInput;
@@ -338,6 +358,10 @@ Runner register_closed_loop(CLI::App& app) {
   sub->add_flag("--continue-after-collision", o->continue_after_collision,
                 "Record ego collisions and drive on (default: a collision ends the run)");
   sub->add_flag("--quiet", o->quiet, "No progress bar, no table");
+  add_fault_options(sub, o->faults);
+  sub->add_option("--track-hold", o->track_hold,
+                  "Planning instants the controller keeps predicting an agent that disappeared (0 = no memory)")
+      ->capture_default_str();
   return [o] { return run_command(*o); };
 }
 

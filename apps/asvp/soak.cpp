@@ -34,6 +34,7 @@
 #include "asvp/eval/closed_loop.hpp"
 #include "asvp/sim/simulator.hpp"
 #include "commands.hpp"
+#include "fault_options.hpp"
 
 namespace asvp::cli {
 
@@ -71,14 +72,9 @@ struct SoakOptions {
   double hang_ms = 5000.0;      // wall time of one cycle that counts as a hang (abort)
   double rss_growth_mb = 16.0;  // allowed growth of the RSS after the warm-up runs
   int warmup_runs = 3;
-  std::vector<std::string> faults;  // noise, drop, cutin, brake
-  double noise_pos = 0.3;       // [m] longitudinal; lateral is a quarter of it
-  double noise_speed = 0.3;     // [m/s]
-  double noise_heading = 0.02;  // [rad]
-  double drop_probability = 0.03;
-  int drop_cycles = 3;
-  double event_time = 20.0;     // when the scripted cut-in / braking happens [s]
+  FaultOptions faults;          // noise, drop, cutin, brake and their sizes
   double event_minutes = 1.0;   // length of a scripted run [min]
+  int track_hold = eval::ClosedLoopConfig{}.track_hold_cycles;  // the controller's track hold-over
   std::string csv;
 };
 
@@ -146,18 +142,16 @@ EventSummary after_event(const eval::RunOutput& out, double event_at) {
   return e;
 }
 
-int run_soak(const SoakOptions& o) {
-  bool noise = false, drop = false, cutin = false, brake = false;
-  for (const auto& f : o.faults) {
-    if (f == "noise") noise = true;
-    else if (f == "drop") drop = true;
-    else if (f == "cutin") cutin = true;
-    else if (f == "brake") brake = true;
-    else {
-      std::fprintf(stderr, "asvp soak: --faults: unknown fault '%s' (noise, drop, cutin, brake)\n", f.c_str());
-      return kExitBadInput;
-    }
+int run_soak(SoakOptions& o) {
+  if (const auto error = o.faults.parse()) {
+    std::fprintf(stderr, "asvp soak: %s\n", error->c_str());
+    return kExitBadInput;
   }
+  if (o.track_hold < 0) {
+    std::fprintf(stderr, "asvp soak: --track-hold must be >= 0\n");
+    return kExitBadInput;
+  }
+  const bool cutin = o.faults.cutin, brake = o.faults.brake;
   if (!(o.hours > 0.0) || !std::isfinite(o.hours) || !(o.minutes > 0.0) || !std::isfinite(o.minutes)) {
     std::fprintf(stderr, "asvp soak: --hours and --minutes must be > 0\n");
     return kExitBadInput;
@@ -227,26 +221,17 @@ int run_soak(const SoakOptions& o) {
     config.method = o.method;
     config.minutes = o.minutes;
     config.episode_log = false;
+    config.track_hold_cycles = o.track_hold;
     config.sim.density = o.densities[static_cast<std::size_t>(run) % o.densities.size()];
     const std::uint64_t seed = o.first_seed + static_cast<std::uint64_t>(run);
     sim::FaultInjection& f = config.sim.faults;
-    f.seed = seed;
-    if (noise) {
-      f.position_noise = o.noise_pos;
-      f.lateral_noise = 0.25 * o.noise_pos;
-      f.speed_noise = o.noise_speed;
-      f.heading_noise = o.noise_heading;
-    }
-    if (drop) {
-      f.drop_probability = o.drop_probability;
-      f.drop_cycles = o.drop_cycles;
-    }
+    o.faults.apply_perception(f, seed);
     // With scripted faults every third run is a short one with a cut-in or a braking leader.
     std::string kind = "random";
     if ((cutin || brake) && run % 3 == 2) {
       kind = cutin && (!brake || (run / 3) % 2 == 0) ? "cutin" : "brake";
       config.minutes = std::min(o.event_minutes, o.minutes);
-      (kind == "cutin" ? f.cut_in_time : f.brake_time) = o.event_time;
+      (kind == "cutin" ? f.cut_in_time : f.brake_time) = o.faults.event_time;
     }
     if (const auto error = config.sim_config(seed).validate()) {
       stop.store(true);
@@ -303,6 +288,21 @@ int run_soak(const SoakOptions& o) {
       std::printf("     collision at t = %.1f s with vehicle %d (ego v = %.2f m/s)%s\n", c.time, c.other, c.ego_speed,
                   c.other == event_id ? " [the scripted vehicle]" : "");
     }
+    if (!m.collisions.empty()) {
+      // The same run alone, with its per-cycle CSV and episode log (faults seeded by the run's seed).
+      std::string faults = o.faults.noise ? "noise" : "";
+      if (o.faults.drop) faults += faults.empty() ? "drop" : ",drop";
+      if (kind != "random") faults += (faults.empty() ? "" : ",") + kind;
+      std::string event;
+      if (kind != "random") {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, " --event-time %g", o.faults.event_time);
+        event = buf;
+      }
+      std::printf("     replay: asvp closed-loop --seed %llu --density %g --minutes %g --track-hold %d%s%s%s\n",
+                  static_cast<unsigned long long>(seed), config.sim.density, config.minutes, o.track_hold,
+                  faults.empty() ? "" : " --faults ", faults.c_str(), event.c_str());
+    }
     std::fflush(stdout);
     if (csv) {
       std::fprintf(csv, "%d,%s,%llu,%g,%.3f,%ld,%zu,%d,%d,%d,%d,%d,%.1f,%.3f,%.3f,%.3f,%ld,%ld,%ld,%s\n", run,
@@ -348,10 +348,10 @@ int run_soak(const SoakOptions& o) {
   const bool cpu_ok = over_cpu == 0;
   const bool rss_ok = growth_mb <= o.rss_growth_mb;
   // Without faults the planner is expected not to collide; with faults collisions are reported.
-  const bool safe = !o.faults.empty() || collisions == 0;
+  const bool safe = !o.faults.faults.empty() || collisions == 0;
   std::printf("soak: simulated time %s, watchdog %s, memory %s, collisions %s\n", time_ok ? "PASS" : "FAIL",
               cpu_ok ? "PASS" : "FAIL", rss_ok ? "PASS" : "FAIL",
-              o.faults.empty() ? (safe ? "PASS" : "FAIL") : "reported");
+              o.faults.faults.empty() ? (safe ? "PASS" : "FAIL") : "reported");
   return time_ok && cpu_ok && rss_ok && safe ? kExitOk : kExitFailed;
 }
 
@@ -376,14 +376,9 @@ Runner register_soak(CLI::App& app) {
   sub->add_option("--rss-growth-mb", o->rss_growth_mb, "Allowed RSS growth after the warm-up runs [MB]")
       ->capture_default_str();
   sub->add_option("--warmup-runs", o->warmup_runs, "Runs before the RSS baseline")->capture_default_str();
-  sub->add_option("--faults", o->faults, "Faults: noise, drop, cutin, brake (comma-separated)")->delimiter(',');
-  sub->add_option("--noise-pos", o->noise_pos, "Std dev of perceived x [m] (y: a quarter)")->capture_default_str();
-  sub->add_option("--noise-speed", o->noise_speed, "Std dev of perceived speed [m/s]")->capture_default_str();
-  sub->add_option("--noise-heading", o->noise_heading, "Std dev of perceived heading [rad]")->capture_default_str();
-  sub->add_option("--drop-probability", o->drop_probability, "Chance per agent and cycle that a drop-out starts")
-      ->capture_default_str();
-  sub->add_option("--drop-cycles", o->drop_cycles, "Cycles a drop-out lasts")->capture_default_str();
-  sub->add_option("--event-time", o->event_time, "When the scripted cut-in / braking happens [s]")
+  add_fault_options(sub, o->faults);
+  sub->add_option("--track-hold", o->track_hold,
+                  "Planning instants the controller keeps predicting an agent that disappeared (0 = no memory)")
       ->capture_default_str();
   sub->add_option("--event-minutes", o->event_minutes, "Simulated minutes of a scripted run")->capture_default_str();
   sub->add_option("--csv", o->csv, "Per-run rows to this file");

@@ -55,6 +55,7 @@ sim::SimConfig ClosedLoopConfig::sim_config(std::uint64_t seed) const {
   sim::SimConfig c = sim;
   c.seed = seed;
   c.duration = minutes * 60.0;
+  if (fault_seed_per_run) c.faults.seed = seed;
   if (ego_from_planner) {
     if (const auto params = planner_params()) {
       c.ego_length = params->ego_length;

@@ -10,6 +10,7 @@
 #include "asvp/road.hpp"
 #include "episode_scene.hpp"
 #include "feedforward.hpp"
+#include "track_hold.hpp"
 
 namespace asvp::eval {
 
@@ -20,7 +21,9 @@ struct PlannerController::Impl {
   double feedforward_time;
   double duration;
   std::optional<Road> road;
+  detail::TrackHold tracks;  // the perception side's memory of agents (track hold-over)
   // Kept between cycles so that their storage is reused (the road is set once).
+  std::vector<sim::PerceivedVehicle> perceived;
   PlanningInput input;
   PlanResult result;
 
@@ -29,7 +32,8 @@ struct PlannerController::Impl {
         planner(p),
         tracking(config.tracking),
         feedforward_time(config.feedforward_time),
-        duration(config.minutes * 60.0) {}
+        duration(config.minutes * 60.0),
+        tracks(config.track_hold_cycles) {}
 };
 
 PlannerController::PlannerController(PlannerParams params, const ClosedLoopConfig& config)
@@ -70,15 +74,19 @@ sim::EgoCommand PlannerController::plan(const sim::SimSnapshot& snapshot, CycleR
   const double heading = e.speed < kCourseMinSpeed ? e.heading : sim::course(e);
   input.ego.cartesian = CartesianState{e.x, e.y, heading, e.speed, e.accel, e.curvature};
   input.ego.lane = -1;
+  im.tracks.update(snapshot, detail::EgoFootprint{im.params.ego_length, im.params.ego_width}, im.perceived);
   input.agents.clear();
-  input.agents.reserve(snapshot.agents.size());
-  for (const sim::PerceivedVehicle& a : snapshot.agents) {
+  input.agents.reserve(im.perceived.size());
+  for (const sim::PerceivedVehicle& a : im.perceived) {
     Agent agent;
     agent.id = a.id;
     agent.x = a.state.x;
     agent.y = a.state.y;
     agent.heading = a.state.heading;
     agent.speed = std::max(a.state.speed, 0.0);
+    // As perceived (the simulator's last-step acceleration; a held track has 0): the planner
+    // predicts hard braking from it (PlannerParams::braking_prediction).
+    agent.accel = std::isfinite(a.state.accel) ? a.state.accel : 0.0;
     agent.length = a.length;
     agent.width = a.width;
     agent.lane = -1;

@@ -75,6 +75,16 @@ struct ClosedLoopConfig {
   double risk_response_time = 1.0;  ///< Risk: response time below this [s].
   double violation_tolerance = 1e-3; ///< Slack on the limits of the driven ego [SI].
   double settle_band = 1.0;         ///< Lane change counted within this of a lane centre [m].
+  /// Track hold-over of the controller's perception (PlannerController): an agent missing from
+  /// the snapshot is still given to the planner, predicted at constant velocity along the lane
+  /// from its last seen state, for up to this many planning instants (0 = no memory, the
+  /// snapshot only). Tracks whose prediction leaves the field of view or overlaps the ego are
+  /// forgotten at once. Default 5 (1 s at 5 Hz): covers the soak's 3-cycle drop-outs and
+  /// overlapping ones (docs/robustness.md, "Fault injection"); without drop-outs no run changes.
+  int track_hold_cycles = 5;
+  /// Seed FaultInjection with each run's seed (what `asvp soak` does), so that runs of
+  /// run_many() draw different noise; false = config.sim.faults.seed for every run.
+  bool fault_seed_per_run = false;
   bool episode_log = true;          ///< Write the per-step / per-cycle episode log.
   /// The episode log carries every voxel of each cycle's scene (true) or only those of the
   /// chosen sequence (false: about a third of the bytes, see docs/viewer.md).
@@ -202,8 +212,9 @@ public:
 };
 
 /// The planner as a CycleController: converts the snapshot to a PlanningInput (straight road
-/// of the simulator's lanes, agents as perceived, ego lane = nearest, no desired lane), plans,
-/// and drives by `tracking`. Without a trajectory (invalid input) it brakes at a_s_max.
+/// of the simulator's lanes, agents as perceived plus the tracks held over drop-outs
+/// (ClosedLoopConfig::track_hold_cycles), ego lane = nearest, no desired lane), plans, and
+/// drives by `tracking`. Without a trajectory (invalid input) it brakes at a_s_max.
 class PlannerController final : public CycleController {
 public:
   PlannerController(PlannerParams params, const ClosedLoopConfig& config);

@@ -1,0 +1,57 @@
+// The planner in the loop against the soak's scripted hazards (docs/robustness.md, "Fault
+// injection"), on scripted scenes: a leader braking at 6 m/s^2 to a stop, which the physics
+// allows to avoid with a reaction at the next planning instant.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "asvp/eval/closed_loop.hpp"
+
+namespace asvp::eval {
+namespace {
+
+sim::SimVehicle vehicle(int id, double x, int lane, double speed, double length, double width) {
+  sim::SimVehicle v;
+  v.id = id;
+  v.state.x = x;
+  v.state.y = 4.0 * lane;
+  v.state.speed = speed;
+  v.target_speed = speed;
+  v.length = length;
+  v.width = width;
+  v.lane = lane;
+  v.target_lane = lane;
+  v.geometry = sim::BicycleGeometry{length, 0.5 * length};
+  return v;
+}
+
+// The soak's braking leader (seed 5011) on one lane (no way round): the ego and its leader at
+// 16 m/s, 18 m apart centre to centre (13.06 m between the bumpers); at t = 0.4 s the leader
+// brakes at 6 m/s^2 to a stop. Braking from the next planning instant at the emergency stop's
+// 6 m/s^2 (10 m/s^3 ramp) needs 16 x 0.4 + 4.8 = 11.2 m of the gap (docs/robustness.md). With
+// the constant-speed prediction the ego braked comfortably behind a leader that seemed to
+// drive on, and hit it at 4.1 m/s.
+TEST(ScriptedHazards, BrakingLeaderIsNotHit) {
+  ClosedLoopConfig config;
+  sim::SimConfig c = config.sim_config(0);
+  c.lanes = 1;
+  c.duration = 12.0;
+  c.faults.brake_time = 0.4;
+  c.faults.brake_decel = 6.0;
+  const PlannerParams params = *config.planner_params();
+  sim::SimVehicle ego = vehicle(0, 0.0, 0, 16.0, c.ego_length, c.ego_width);
+  ego.geometry = c.ego_geometry;  // the planner's wheelbase (ClosedLoopConfig::ego_from_planner)
+  sim::Simulator sim(c, {ego, vehicle(1, 18.0, 0, 15.9, 5.0, 2.0)});
+  PlannerController controller(params, config);
+  const RunOutput out = run_closed_loop(config, sim, controller);
+  EXPECT_EQ(sim.fault_events().braking_id, 1);
+  EXPECT_TRUE(out.metrics.collisions.empty()) << "contact at t = " << out.metrics.collisions[0].time
+                                              << " s, ego at " << out.metrics.collisions[0].ego_speed << " m/s";
+  EXPECT_TRUE(out.metrics.completed);
+  // The ego ends at rest behind the stopped leader.
+  EXPECT_LT(sim.ego().state.speed, 0.1);
+  EXPECT_LT(sim.ego().state.x + 0.5 * params.ego_length, sim.vehicles()[1].state.x - 2.5);
+}
+
+}  // namespace
+}  // namespace asvp::eval
