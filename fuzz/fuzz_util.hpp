@@ -133,12 +133,12 @@ inline PlannerParams decode_params(ByteReader& r) {
   return p;
 }
 
-/// Parameters added after the seed corpus was made (the braking reserve, the emergency stop,
-/// the agents' lateral prediction, the curvature check's speed, the overhangs, the
-/// verification tolerance), read from the bytes after the agents so that every input of
-/// fuzz/corpus decodes as it did before. Nothing is read when the bytes are used up (a
-/// used-up reader returns zero bits, which would read as "change everything").
-inline void decode_late_params(ByteReader& r, PlannerParams& p) {
+/// Fields added after the seed corpus was made (the braking reserve, the emergency stop, the
+/// agents' lateral and braking prediction, the curvature check's speed, the overhangs, the
+/// verification tolerance, the agents' accelerations), read from the bytes after the agents
+/// so that every input of fuzz/corpus decodes as it did before. Nothing is read when the bytes
+/// are used up (a used-up reader returns zero bits, which would read as "change everything").
+inline void decode_late_fields(ByteReader& r, PlannerParams& p, std::vector<Agent>& agents) {
   if (r.empty()) return;
   const std::uint8_t mask = r.u8();
   if ((mask & 1U) != 0) p.braking_reserve = !p.braking_reserve;
@@ -156,6 +156,16 @@ inline void decode_late_params(ByteReader& r, PlannerParams& p) {
     p.rear_overhang = r.number(0.0, 4.0);
   }
   if ((mask & 32U) != 0) p.verification_tolerance = r.number(1e-9, 1e-2);
+  if ((mask & 64U) != 0) {
+    p.braking_prediction = !p.braking_prediction;
+    p.braking_prediction_min_decel = r.number(0.0, 8.0);
+  }
+  if ((mask & 128U) != 0) {
+    for (Agent& a : agents) {
+      if (r.empty()) break;
+      a.accel = r.number(-12.0, 4.0);
+    }
+  }
 }
 
 /// Lanes offset to the left of a base polyline by k * width (k = 0..lanes-1), neighbours linked.
@@ -289,7 +299,7 @@ inline DecodedInput decode_planning_input(ByteReader& r) {
     in.agents.push_back(a);
   }
   if (r.flag(30)) in.desired_lane = r.integer(-2, lane_count + 1);
-  decode_late_params(r, out.params);
+  decode_late_fields(r, out.params, in.agents);
   return out;
 }
 
