@@ -103,6 +103,14 @@ struct PlannerParams {
   double w_rear = 0.5;        ///< w_r: weight of the rear target in the alpha_s blend [-].
   /// Extra longitudinal clearance added to every agent occupancy [m] (0 = the paper).
   double safety_buffer = 0.0;
+  /// Added to the bumper gap of the front target gamma_f only (not to the occupancies) [m]:
+  /// where the ego comes to rest behind a standing front agent. With 0 (the paper, default)
+  /// the target at rest is the collision bound itself, and behind a stopped leader with noisy
+  /// perception the ego crept into it at a few cm/s (fault soak braking leaders). 2 m took
+  /// those contacts from 18 to 1 in the 3-hour fault soak but cost 13 % of the lane changes
+  /// and 0.06 m/s of mean speed in the normal closed loop (docs/robustness.md, "Fault
+  /// injection"), so it is not the default. Voxels and verification are unchanged.
+  double standstill_gap = 0.0;
 
   // --- objective
   double w_jerk = 0.1;     ///< w0: integral of squared jerk, both axes [weight on m^2/s^5].

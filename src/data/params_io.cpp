@@ -85,6 +85,7 @@ const std::vector<Field>& fields() {
       {"w_front", &PlannerParams::w_front},
       {"w_rear", &PlannerParams::w_rear},
       {"safety_buffer", &PlannerParams::safety_buffer},
+      {"standstill_gap", &PlannerParams::standstill_gap},
       {"w_jerk", &PlannerParams::w_jerk},
       {"w_end_pos", &PlannerParams::w_end_pos},
       {"w_end_vel", &PlannerParams::w_end_vel},

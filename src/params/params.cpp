@@ -63,6 +63,7 @@ std::optional<ParamError> PlannerParams::validate() const {
       {"w_front", w_front, false},
       {"w_rear", w_rear, false},
       {"safety_buffer", safety_buffer, false},
+      {"standstill_gap", standstill_gap, false},
       {"w_jerk", w_jerk, false},
       {"w_end_pos", w_end_pos, false},
       {"w_end_vel", w_end_vel, false},
