@@ -19,6 +19,23 @@ Scene three_lane_scene(double v0) {
   return scene;
 }
 
+// The summed cost of the graph edges along `voxels` (one voxel index per layer); NaN when
+// some step has no edge.
+double path_cost(const VoxelGraph& graph, const std::vector<int>& voxels) {
+  double sum = 0.0;
+  for (std::size_t i = 1; i < voxels.size(); ++i) {
+    bool found = false;
+    for (const VoxelEdge& e : graph.parents[i][static_cast<std::size_t>(voxels[i])]) {
+      if (e.parent == voxels[i - 1]) {
+        sum += e.cost;
+        found = true;
+      }
+    }
+    if (!found) return std::numeric_limits<double>::quiet_NaN();
+  }
+  return sum;
+}
+
 TEST(VoxelGraph, EdgeCostIsZeroBetweenFreeLayersWhileNotSpeedClamped) {
   const PlannerParams p;
   const Scene scene = three_lane_scene(15.0);
@@ -187,18 +204,7 @@ TEST(VoxelGraph, DynamicProgrammingMatchesBruteForceOnRandomGraphs) {
         ASSERT_EQ(static_cast<int>(seq->voxels.size()), deepest + 1);
         EXPECT_NEAR(seq->cost, best, 1e-12);
         // The returned path exists and its edges add up to its cost.
-        double sum = 0.0;
-        for (std::size_t i = 1; i < seq->voxels.size(); ++i) {
-          bool found = false;
-          for (const VoxelEdge& e : g.graph.parents[i][seq->voxels[i]]) {
-            if (e.parent == seq->voxels[i - 1]) {
-              sum += e.cost;
-              found = true;
-            }
-          }
-          ASSERT_TRUE(found);
-        }
-        EXPECT_NEAR(sum, seq->cost, 1e-12);
+        EXPECT_NEAR(path_cost(g.graph, seq->voxels), seq->cost, 1e-12);
       }
     }
   }
@@ -253,18 +259,7 @@ TEST(VoxelGraph, EarliestSwitchMatchesBruteForceOnRandomGraphs) {
         EXPECT_EQ(seq->switch_layer, earliest) << "seed " << seed << " trial " << trial;
         EXPECT_NEAR(seq->cost, best, 1e-12);
         EXPECT_EQ(switch_of(g, seq->voxels), seq->switch_layer);
-        double sum = 0.0;
-        for (std::size_t i = 1; i < seq->voxels.size(); ++i) {
-          bool found = false;
-          for (const VoxelEdge& e : g.graph.parents[i][seq->voxels[i]]) {
-            if (e.parent == seq->voxels[i - 1]) {
-              sum += e.cost;
-              found = true;
-            }
-          }
-          ASSERT_TRUE(found);
-        }
-        EXPECT_NEAR(sum, seq->cost, 1e-12);
+        EXPECT_NEAR(path_cost(g.graph, seq->voxels), seq->cost, 1e-12);
         if (plain[static_cast<int>(b)]->switch_layer != seq->switch_layer) ++differs;
       }
     }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "asvp/eval/closed_loop.hpp"
+#include "eval/sim_vehicles.hpp"
 #include "asvp/sim/traffic_models.hpp"
 
 namespace asvp::eval {
@@ -150,20 +151,7 @@ public:
   }
 };
 
-sim::SimVehicle vehicle(int id, double x, int lane, double speed, double length, double width) {
-  sim::SimVehicle v;
-  v.id = id;
-  v.state.x = x;
-  v.state.y = 4.0 * lane;
-  v.state.speed = speed;
-  v.target_speed = speed;
-  v.length = length;
-  v.width = width;
-  v.lane = lane;
-  v.target_lane = lane;
-  v.geometry = sim::BicycleGeometry{length, 0.5 * length};
-  return v;
-}
+using test::vehicle;
 
 // Ego (4.88 x 1.90) at 20 m/s in lane 1 and one 5 x 2 vehicle `ahead` m ahead at 20 m/s.
 sim::Simulator follow_scene(double ahead, double seconds) {

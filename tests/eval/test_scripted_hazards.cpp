@@ -6,24 +6,12 @@
 #include <cmath>
 
 #include "asvp/eval/closed_loop.hpp"
+#include "eval/sim_vehicles.hpp"
 
 namespace asvp::eval {
 namespace {
 
-sim::SimVehicle vehicle(int id, double x, int lane, double speed, double length, double width) {
-  sim::SimVehicle v;
-  v.id = id;
-  v.state.x = x;
-  v.state.y = 4.0 * lane;
-  v.state.speed = speed;
-  v.target_speed = speed;
-  v.length = length;
-  v.width = width;
-  v.lane = lane;
-  v.target_lane = lane;
-  v.geometry = sim::BicycleGeometry{length, 0.5 * length};
-  return v;
-}
+using test::vehicle;
 
 // The soak's braking leader (seed 5011) on one lane (no way round): the ego and its leader at
 // 16 m/s, 18 m apart centre to centre (13.06 m between the bumpers); at t = 0.4 s the leader
