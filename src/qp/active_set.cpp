@@ -686,6 +686,10 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, Structure* known, QpSolution& 
       structures_.insert(structures_.begin(), std::move(entry));
       known = structures_.front().get();
       record = known;
+      // The workspaces this solve sizes go to the new structure on return (the solver keeps the
+      // evicted entry's): otherwise its first reuse would resize workspaces of another
+      // structure's sizes, a steady-state allocation (tests/alloc, second pass).
+      swap_back.w = &known->workspaces;
     }
   }
   const Index m_e = m_e_;

@@ -409,7 +409,7 @@ TEST(Allocation, FastStagesDoNotAllocateOnceWarm) {
 // often that happens after the first cycle (printed); in the second pass every size has been
 // seen, and no cycle may allocate outside src/qp or in src/qp outside the solver. The shares
 // of each pass are printed.
-TEST(Allocation, ClosedLoopCyclesAllocateNothingOutsideTheSolverOnceGrown) {
+TEST(Allocation, ClosedLoopCyclesAllocateNothingOnceGrown) {
   bench::CorpusOptions options;
   options.keep_every = 1;  // every cycle: consecutive planning inputs
   options.us101 = false;
@@ -452,9 +452,9 @@ TEST(Allocation, ClosedLoopCyclesAllocateNothingOutsideTheSolverOnceGrown) {
       if (pass == 1) {
         EXPECT_EQ(other, 0) << "cycle " << i << " allocated outside src/qp (status "
                             << to_string(out.status) << ", " << out.message << ")";
-        // The solver's share is printed, not asserted: 0 at 5079b7c, 13 in one cycle (124)
-        // since the braking prediction was merged (d9f09e0), not analysed yet
-        // (docs/performance.md, "Allocations").
+        // 13 in one cycle (124) before a structure recorded by evicting an entry of other
+        // sizes got the workspaces its own solve had sized (src/qp/active_set.cpp).
+        EXPECT_EQ(solver, 0) << "cycle " << i << " allocated in the QP solver";
         EXPECT_EQ(qp_other, 0) << "cycle " << i << " allocated in src/qp outside the solver";
       }
       totals.other += other;
