@@ -166,6 +166,15 @@ inline void decode_late_fields(ByteReader& r, PlannerParams& p, std::vector<Agen
       a.accel = r.number(-12.0, 4.0);
     }
   }
+  // Fields added after the mask above was full: a second mask, read only when bytes remain,
+  // so that every stored input decodes as before.
+  if (r.empty()) return;
+  const std::uint8_t more = r.u8();
+  if ((more & 1U) != 0) p.standstill_gap = r.number(0.0, 4.0);
+  if ((more & 2U) != 0) {
+    p.standstill_margin = r.number(0.0, 4.0);
+    p.standstill_speed = r.number(0.0, 5.0);
+  }
 }
 
 /// Lanes offset to the left of a base polyline by k * width (k = 0..lanes-1), neighbours linked.

@@ -28,10 +28,16 @@ struct StopProfile {
 /// @pre a_max > 0, j_max > 0, all finite.
 [[nodiscard]] StopProfile stop_profile(double v0, double a0, double a_max, double j_max);
 
+/// Lateral limits of the emergency stop: max(a_d_max, emergency_decel) [m/s^2] and
+/// max(j_d_max, emergency_jerk) [m/s^3].
+[[nodiscard]] double emergency_lateral_decel(const PlannerParams& params);
+[[nodiscard]] double emergency_lateral_jerk(const PlannerParams& params); ///< See emergency_lateral_decel().
+
 /// The emergency trajectory from `initial` on `reference`, lasting `horizon` (at least until
 /// standstill on both axes): s by stop_profile with params.emergency_decel and
 /// params.emergency_jerk (a braking reserve beyond a_s_max / j_s_max), d by
-/// stop_profile of the lateral speed with the lateral limits; represented exactly as a
+/// stop_profile of the lateral speed with emergency_lateral_decel() / emergency_lateral_jerk()
+/// (before: the lateral comfort limits a_d_max / j_d_max); represented exactly as a
 /// piecewise quintic Bezier.
 [[nodiscard]] Trajectory emergency_trajectory(const FrenetState& initial,
                                               std::shared_ptr<const ReferenceLine> reference,

@@ -111,6 +111,20 @@ struct PlannerParams {
   /// and 0.06 m/s of mean speed in the normal closed loop (docs/robustness.md, "Fault
   /// injection"), so it is not the default. Voxels and verification are unchanged.
   double standstill_gap = 0.0;
+  /// Our choice (docs/pipeline.md, "Standstill margin"; 0 = the paper): a standing agent's
+  /// occupancy reaches this much further back [m], in the voxels only (the corridor's hard
+  /// s bounds), never behind where the ego can still stop at a_s_max / j_s_max (so the
+  /// margin cannot make a plan infeasible that was not). Without it a plan that stops behind
+  /// a standing car rests at the collision bound itself: the paper's front target at rest is
+  /// that bound, and a tight stop presses the plan onto the voxel's end. The feed-forward
+  /// tracker (the plan's acceleration at 0.2 s held over the period) brakes less than the plan
+  /// while the braking is released at the end of a stop, and closed the last centimetres
+  /// (scripted braking leader, docs/robustness.md "Fault injection"); with noisy perception
+  /// the ego crept into the standing leader. Verification and the targets are unchanged.
+  double standstill_margin = 1.0;
+  /// An agent whose predicted speed at a layer's start is at most this counts as standing for
+  /// standstill_margin [m/s] (>= 0): perceived speed noise on a car at rest stays below it.
+  double standstill_speed = 1.0;
 
   // --- objective
   double w_jerk = 0.1;     ///< w0: integral of squared jerk, both axes [weight on m^2/s^5].

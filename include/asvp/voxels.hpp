@@ -51,6 +51,18 @@ struct VoxelSet {
 [[nodiscard]] Occupancy agent_occupancy(const FrenetAgent& agent, int agent_index, double lt,
                                         double ut, double ego_length, double buffer);
 
+/// Where PlannerParams::standstill_margin may reach back to at most: the ego's position plus
+/// the distance of its time-optimal stop at a_s_max / j_s_max from its speed and
+/// acceleration, plus 1 cm [m].
+[[nodiscard]] double standstill_margin_floor(const Scene& scene, const PlannerParams& params);
+
+/// PlannerParams::standstill_margin (our choice, docs/pipeline.md): when `agent` is standing
+/// at `from` (speed_at(from) <= standstill_speed), moves the lower end of its occupancy back by
+/// the margin, but not below `floor` (standstill_margin_floor()); an occupancy whose lower end
+/// is at or below `floor` is left unchanged, as is every one with a margin of 0.
+void apply_standstill_margin(Occupancy& occupancy, const FrenetAgent& agent, double from,
+                             double floor, const PlannerParams& params);
+
 /// A free range with the agents next to it.
 struct FreeRange {
   Interval s;           ///< [m]

@@ -292,6 +292,8 @@ void bind_params(py::module_& m) {
       .ASVP_RW(PlannerParams, w_rear)
       .ASVP_RW(PlannerParams, safety_buffer)
       .ASVP_RW(PlannerParams, standstill_gap)
+      .ASVP_RW(PlannerParams, standstill_margin)
+      .ASVP_RW(PlannerParams, standstill_speed)
       .ASVP_RW(PlannerParams, w_jerk)
       .ASVP_RW(PlannerParams, w_end_pos)
       .ASVP_RW(PlannerParams, w_end_vel)

@@ -132,8 +132,13 @@ void build_corridor_into(const VoxelSet& voxels, const VoxelSequence& sequence, 
     if (seg.front_agent >= 0) {
       const FrenetAgent& f = scene.agents[seg.front_agent];
       const double gap = 0.5 * scene.ego_length + f.half_extent_s() + params.safety_buffer;
-      const double gamma_f = front_target(f.s_at(seg.lt), gap + params.standstill_gap, f.speed_at(seg.lt), v0,
-                                          a_max, params.response_time);
+      // The standstill margin (our choice, PlannerParams::standstill_margin) moves the target
+      // behind a standing front agent back with its occupancy: with the target on the
+      // collision bound, a plan that ended inside the margin pulled on into it.
+      const bool standing = params.standstill_margin > 0.0 && f.speed_at(seg.lt) <= params.standstill_speed;
+      const double target_gap = gap + params.standstill_gap + (standing ? params.standstill_margin : 0.0);
+      const double gamma_f =
+          front_target(f.s_at(seg.lt), target_gap, f.speed_at(seg.lt), v0, a_max, params.response_time);
       double alpha = gamma_f;
       if (seg.rear_agent >= 0) {
         const FrenetAgent& r = scene.agents[seg.rear_agent];

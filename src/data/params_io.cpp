@@ -86,6 +86,8 @@ const std::vector<Field>& fields() {
       {"w_rear", &PlannerParams::w_rear},
       {"safety_buffer", &PlannerParams::safety_buffer},
       {"standstill_gap", &PlannerParams::standstill_gap},
+      {"standstill_margin", &PlannerParams::standstill_margin},
+      {"standstill_speed", &PlannerParams::standstill_speed},
       {"w_jerk", &PlannerParams::w_jerk},
       {"w_end_pos", &PlannerParams::w_end_pos},
       {"w_end_vel", &PlannerParams::w_end_vel},

@@ -18,6 +18,9 @@ using detail::Json;
 using detail::ObjectReader;
 using detail::PathTracker;
 
+/// Largest |Agent::accel| a snapshot may give [m/s^2] (the planner's own limit on agents).
+constexpr double kMaxAgentAccel = 100.0;
+
 std::string idx(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 bool positive(ObjectReader& r, std::string_view key, double value) {
@@ -262,8 +265,13 @@ Expected<Snapshot> parse_snapshot_impl(std::string_view text, const PlannerParam
         return fail();
       if (a.speed < 0.0) return make_error(ar.field("speed") + ": must be >= 0, got " + Json(a.speed).dump());
       if (!positive(ar, "length", a.length) || !positive(ar, "width", a.width)) return fail();
-      ar.set_expected_keys(snap.straight ? "id, lane, s, d, speed, length, width, heading"
-                                         : "id, x, y, heading, speed, length, width, lane");
+      // The perceived acceleration along the heading (optional, 0 = constant speed): the
+      // planner predicts hard braking from it (PlannerParams::braking_prediction).
+      if (!ar.number("accel", a.accel)) return fail();
+      if (!(std::abs(a.accel) <= kMaxAgentAccel))
+        return make_error(ar.field("accel") + ": must be within [-100, 100] m/s^2, got " + Json(a.accel).dump());
+      ar.set_expected_keys(snap.straight ? "id, lane, s, d, speed, accel, length, width, heading"
+                                         : "id, x, y, heading, speed, accel, length, width, lane");
       if (!ar.finish()) return fail();
       snap.input.agents.push_back(a);
     }
@@ -391,6 +399,7 @@ std::string snapshot_to_json(const PlanningInput& input, const PlannerParams& pa
     for (const Agent& a : input.agents) {
       agents.push_back(Json{{"id", a.id}, {"x", a.x}, {"y", a.y}, {"heading", a.heading}, {"speed", a.speed},
                             {"length", a.length}, {"width", a.width}, {"lane", a.lane}});
+      if (a.accel != 0.0) agents.back()["accel"] = a.accel;  // optional: absent = 0
     }
     doc["agents"] = std::move(agents);
     if (input.desired_lane) doc["desired_lane"] = *input.desired_lane;

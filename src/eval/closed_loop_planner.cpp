@@ -72,7 +72,11 @@ sim::EgoCommand PlannerController::plan(const sim::SimSnapshot& snapshot, CycleR
   // plan's curvature, the slip turned that footprint into a car the body was not touching
   // (closed-loop seed 1032). There the body heading is given instead.
   const double heading = e.speed < kCourseMinSpeed ? e.heading : sim::course(e);
-  input.ego.cartesian = CartesianState{e.x, e.y, heading, e.speed, e.accel, e.curvature};
+  // A vehicle at rest has no deceleration: the simulator keeps the last command's acceleration
+  // (< 0 when the ego came to rest within the step), a state from which the s QP of a plan that
+  // stands behind a car is infeasible (the open-loop replay clips it the same way).
+  const double accel = e.speed <= 1e-6 && e.accel < 0.0 ? 0.0 : e.accel;
+  input.ego.cartesian = CartesianState{e.x, e.y, heading, e.speed, accel, e.curvature};
   input.ego.lane = -1;
   im.tracks.update(snapshot, detail::EgoFootprint{im.params.ego_length, im.params.ego_width}, im.perceived);
   input.agents.clear();

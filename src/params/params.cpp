@@ -64,6 +64,8 @@ std::optional<ParamError> PlannerParams::validate() const {
       {"w_rear", w_rear, false},
       {"safety_buffer", safety_buffer, false},
       {"standstill_gap", standstill_gap, false},
+      {"standstill_margin", standstill_margin, false},
+      {"standstill_speed", standstill_speed, false},
       {"w_jerk", w_jerk, false},
       {"w_end_pos", w_end_pos, false},
       {"w_end_vel", w_end_vel, false},

@@ -124,6 +124,14 @@ StopProfile braking_profile(double v0, double a0, double a_max, double j_max) {
 
 }  // namespace
 
+double emergency_lateral_decel(const PlannerParams& params) {
+  return std::max(params.a_d_max, params.emergency_decel);
+}
+
+double emergency_lateral_jerk(const PlannerParams& params) {
+  return std::max(params.j_d_max, params.emergency_jerk);
+}
+
 StopProfile stop_profile(double v0, double a0, double a_max, double j_max) {
   StopProfile p;
   p.v0 = v0;
@@ -165,7 +173,11 @@ void emergency_trajectory_into(const FrenetState& initial,
   }
   const StopProfile lon =
       stop_profile(initial.s_dot, initial.s_ddot, params.emergency_decel, params.emergency_jerk);
-  const StopProfile lat = stop_profile(initial.d_dot, initial.d_ddot, params.a_d_max, params.j_d_max);
+  // The lateral speed is stopped with the emergency limits too (never softer than the lateral
+  // comfort limits): within a_d_max / j_d_max a lane change given up at 1.3 m/s drifted
+  // another metre sideways (0.9 m into the neighbour lane, fault soak seed 5004).
+  const StopProfile lat =
+      stop_profile(initial.d_dot, initial.d_ddot, emergency_lateral_decel(params), emergency_lateral_jerk(params));
   const AxisKinematics lon_start{initial.s, initial.s_dot, initial.s_ddot};
   const AxisKinematics lat_start{initial.d, initial.d_dot, initial.d_ddot};
 

@@ -329,6 +329,14 @@ void build_scene_into(const PlanningInput& input, const PlannerParams& params, S
         f.speed > 0.0) {
       f.accel = a.accel * std::cos(rel) / one_minus_kd;
     }
+    // With the standstill margin (our choice): an agent slower than standstill_speed is
+    // predicted to stand. Perceived speed noise on a car at rest (a few tenths of a m/s, never
+    // negative once clamped) otherwise moves its predicted occupancy, and the ego with it,
+    // forward cycle after cycle (fault soak braking leaders, docs/robustness.md).
+    if (params.standstill_margin > 0.0 && std::abs(f.speed) <= params.standstill_speed) {
+      f.speed = 0.0;
+      f.accel = 0.0;
+    }
     f.length = a.length;
     f.width = a.width;
     f.heading = rel;

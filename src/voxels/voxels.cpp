@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "asvp/emergency.hpp"
 #include "asvp/reach.hpp"
 #include "common/keep_storage.hpp"
 
@@ -73,7 +74,39 @@ void free_ranges_into(const Interval& reach, std::vector<Occupancy>& occupancies
 namespace {
 // Share of the lateral acceleration and jerk limits assumed for the forced excursion.
 constexpr double kForcedEffort = 0.7;
+// Room left in front of the ego's own stopping point when standstill_margin is clipped [m]:
+// the voxel ahead of a standing ego must keep a positive length (free_ranges_into drops a
+// free stretch that ends where it begins).
+constexpr double kMarginFloorSlack = 0.01;
+
+// Distance the time-optimal stop of stop_profile() covers from (v0, a0) [m] (>= 0).
+double stopping_distance(double v0, double a0, double a_max, double j_max) {
+  if (!(v0 > 0.0)) return 0.0;
+  const StopProfile p = stop_profile(v0, a0, a_max, j_max);
+  double x = 0.0, v = v0, a = a0;
+  for (int k = 0; k < 4; ++k) {
+    const double h = p.durations[k];
+    const double j = p.jerks[k];
+    x += v * h + a * h * h / 2.0 + j * h * h * h / 6.0;
+    v += a * h + j * h * h / 2.0;
+    a += j * h;
+  }
+  return std::max(0.0, x);
+}
 }  // namespace
+
+double standstill_margin_floor(const Scene& scene, const PlannerParams& params) {
+  const FrenetState& e = scene.ego;
+  return e.s + stopping_distance(e.s_dot, e.s_ddot, params.a_s_max, params.j_s_max) + kMarginFloorSlack;
+}
+
+void apply_standstill_margin(Occupancy& occupancy, const FrenetAgent& agent, double from,
+                             double floor, const PlannerParams& params) {
+  if (!(params.standstill_margin > 0.0)) return;
+  if (agent.speed_at(from) > params.standstill_speed) return;
+  if (!(occupancy.s.lo > floor)) return;  // behind where the ego can stop: left as it is
+  occupancy.s.lo = std::max(occupancy.s.lo - params.standstill_margin, floor);
+}
 
 Interval current_lane_bounds(const Scene& scene, int layer, double lt, double ut,
                              const PlannerParams& params) {
@@ -121,6 +154,7 @@ void generate_voxels_into(const Scene& scene, const std::vector<double>& knots,
   detail::resize_keeping(set.layers, n, ws.spare_layers);
   std::vector<Occupancy>& occupancies = ws.occupancies;
   const double half_width = 0.5 * scene.ego_width;
+  const double margin_floor = standstill_margin_floor(scene, params);
   for (std::size_t i = 0; i < n; ++i) {
     VoxelLayer& layer = set.layers[i];
     layer.layer = static_cast<int>(i);
@@ -144,8 +178,10 @@ void generate_voxels_into(const Scene& scene, const std::vector<double>& knots,
         // An agent moving into the lane occupies it from its predicted entry on.
         const double from = agent.lane_from[static_cast<std::size_t>(t)];
         if (!(layer.ut > from)) continue;
-        occupancies.push_back(agent_occupancy(agent, static_cast<int>(a), std::max(layer.lt, from),
-                                              layer.ut, scene.ego_length, params.safety_buffer));
+        const double start = std::max(layer.lt, from);
+        occupancies.push_back(agent_occupancy(agent, static_cast<int>(a), start, layer.ut,
+                                              scene.ego_length, params.safety_buffer));
+        apply_standstill_margin(occupancies.back(), agent, start, margin_floor, params);
       }
       const Interval d_bounds =
           tag == LaneTag::kCurrent

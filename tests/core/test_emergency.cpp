@@ -220,9 +220,9 @@ void expect_continuous_within_limits(const Trajectory& traj, const PlannerParams
   }
   for (const TrajectoryPoint& p : traj.sample(0.01)) {
     EXPECT_LE(std::abs(p.s_ddot), params.emergency_decel + 1e-9) << p.t;
-    EXPECT_LE(std::abs(p.d_ddot), params.a_d_max + 1e-9) << p.t;
+    EXPECT_LE(std::abs(p.d_ddot), emergency_lateral_decel(params) + 1e-9) << p.t;
     EXPECT_LE(std::abs(p.s_jerk), params.emergency_jerk + 1e-6) << p.t;
-    EXPECT_LE(std::abs(p.d_jerk), params.j_d_max + 1e-6) << p.t;
+    EXPECT_LE(std::abs(p.d_jerk), emergency_lateral_jerk(params) + 1e-6) << p.t;
   }
 }
 
@@ -350,7 +350,7 @@ TEST(EmergencyTrajectory, RandomStatesAreContinuousAndEndAtRest) {
                                              std::abs(initial.s_ddot) - params.emergency_jerk * p.t) +
                                         1e-9);
       EXPECT_LE(std::abs(p.s_jerk), params.emergency_jerk + 1e-6);
-      EXPECT_LE(std::abs(p.d_jerk), params.j_d_max + 1e-6);
+      EXPECT_LE(std::abs(p.d_jerk), emergency_lateral_jerk(params) + 1e-6);
     }
     const std::vector<double>& knots = traj.s().knots();
     for (std::size_t i = 1; i + 1 < knots.size(); ++i) {
@@ -360,6 +360,38 @@ TEST(EmergencyTrajectory, RandomStatesAreContinuousAndEndAtRest) {
       }
     }
   }
+}
+
+// The lateral speed of a lane change that is given up is stopped with the emergency limits
+// (6 m/s^2, 10 m/s^3 by default), not the lateral comfort limits (2, 2). Hand values from
+// 1.3 m/s at a = 0: triangular profiles (the peak sqrt(j v0) stays below the limit), each
+// half lasting sqrt(v0 / j), and the symmetric S-curve covers v0 * T / 2 over its duration T.
+TEST(EmergencyTrajectory, LateralSpeedIsStoppedWithTheEmergencyLimits) {
+  FrenetState initial;
+  initial.s_dot = 12.0;
+  initial.d_dot = 1.3;
+  const PlannerParams params;
+  EXPECT_EQ(emergency_lateral_decel(params), 6.0);
+  EXPECT_EQ(emergency_lateral_jerk(params), 10.0);
+  const double t_emergency = 2.0 * std::sqrt(1.3 / 10.0);  // 0.721 s
+  const Trajectory traj = emergency_trajectory(initial, straight_line(), 5.0, params);
+  ASSERT_FALSE(traj.empty());
+  EXPECT_NEAR(traj.frenet_at(traj.duration()).d, 1.3 * t_emergency / 2.0, 1e-9);  // 0.469 m
+  EXPECT_NEAR(traj.frenet_at(t_emergency).d_dot, 0.0, 1e-9);
+  // Within the comfort limits (emergency limits set to them) the drift is 1.05 m.
+  PlannerParams comfort;
+  comfort.emergency_decel = comfort.a_s_max;
+  comfort.emergency_jerk = comfort.j_s_max;
+  EXPECT_EQ(emergency_lateral_decel(comfort), comfort.a_d_max);
+  const double t_comfort = 2.0 * std::sqrt(1.3 / 2.0);  // 1.612 s
+  const Trajectory soft = emergency_trajectory(initial, straight_line(), 5.0, comfort);
+  EXPECT_NEAR(soft.frenet_at(soft.duration()).d, 1.3 * t_comfort / 2.0, 1e-9);
+  // Never softer than the lateral comfort limits.
+  PlannerParams weak;
+  weak.emergency_decel = 1.0;
+  weak.emergency_jerk = 1.0;
+  EXPECT_EQ(emergency_lateral_decel(weak), weak.a_d_max);
+  EXPECT_EQ(emergency_lateral_jerk(weak), weak.j_d_max);
 }
 
 TEST(EmergencyTrajectory, AtRestAndInvalidInput) {

@@ -48,6 +48,7 @@ inline void expect_same_input(const asvp::PlanningInput& a, const asvp::Planning
     EXPECT_EQ(x.x, y.x) << "agent " << i;
     EXPECT_EQ(x.y, y.y) << "agent " << i;
     EXPECT_EQ(x.heading, y.heading) << "agent " << i;
+    EXPECT_EQ(x.accel, y.accel) << "agent " << i;
     EXPECT_EQ(x.speed, y.speed) << "agent " << i;
     EXPECT_EQ(x.length, y.length) << "agent " << i;
     EXPECT_EQ(x.width, y.width) << "agent " << i;

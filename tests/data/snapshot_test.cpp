@@ -149,6 +149,36 @@ TEST(Snapshot, OptionalEgoAndAgentFields) {
   EXPECT_EQ(s.description, "d1");
 }
 
+// Agent::accel (perceived acceleration along the heading) is optional, 0 when absent, and is
+// written back by snapshot_to_json (when non-zero); out of [-100, 100] it is an error naming it.
+TEST(Snapshot, AgentAccelIsReadAndRoundTrips) {
+  const Snapshot s = parse_ok(doc(R"("lane": 1, "s": 0, "speed": 15)",
+                                  R"(, "agents": [{"id": 9, "lane": 1, "s": 30, "speed": 11, "accel": -6},
+                                                  {"id": 10, "lane": 0, "s": 30, "speed": 11}])"));
+  ASSERT_EQ(s.input.agents.size(), 2U);
+  EXPECT_DOUBLE_EQ(s.input.agents[0].accel, -6.0);
+  EXPECT_DOUBLE_EQ(s.input.agents[1].accel, 0.0);
+  const Snapshot back = parse_ok(asvp::data::snapshot_to_json(s.input, s.params));
+  ASSERT_EQ(back.input.agents.size(), 2U);
+  EXPECT_EQ(back.input.agents[0].accel, -6.0);
+  EXPECT_EQ(back.input.agents[1].accel, 0.0);
+  // The general form too.
+  const Snapshot g = parse_ok(R"({"road": {"lanes": [{"centre": [[0, 0], [100, 0]], "width": 3.5}]},
+      "ego": {"x": 10, "y": 0, "speed": 14}, "agents": [{"id": 6, "x": 40, "y": 0, "speed": 12, "accel": -2.5}]})");
+  ASSERT_EQ(g.input.agents.size(), 1U);
+  EXPECT_DOUBLE_EQ(g.input.agents[0].accel, -2.5);
+}
+
+TEST(SnapshotErrors, AgentAccelOutOfRangeOrNotANumberIsNamed) {
+  const std::string huge = error_of(doc(R"("lane": 1, "s": 0, "speed": 15)",
+                                        R"(, "agents": [{"id": 9, "lane": 1, "s": 30, "speed": 11, "accel": -1e300}])"));
+  EXPECT_TRUE(contains(huge, "agents[0].accel")) << huge;
+  EXPECT_TRUE(contains(huge, "-1e+300")) << huge;
+  const std::string text = error_of(doc(R"("lane": 1, "s": 0, "speed": 15)",
+                                        R"(, "agents": [{"id": 9, "lane": 1, "s": 30, "speed": 11, "accel": "fast"}])"));
+  EXPECT_TRUE(contains(text, "agents[0].accel")) << text;
+}
+
 TEST(Snapshot, LateralSpeedGivesAFrenetEgo) {
   const Snapshot s = parse_ok(doc(R"("lane": 1, "s": 12, "d": 0.5, "speed": 15, "accel": 0.5, "lateral_speed": -0.4)"));
   ASSERT_TRUE(s.input.ego.frenet.has_value());

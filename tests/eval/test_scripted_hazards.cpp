@@ -41,5 +41,37 @@ TEST(ScriptedHazards, BrakingLeaderIsNotHit) {
   EXPECT_LT(sim.ego().state.x + 0.5 * params.ego_length, sim.vehicles()[1].state.x - 2.5);
 }
 
+// The same leader 20 m ahead (15.06 m between the bumpers): the stop is tight enough that the
+// plans end on the voxel's end. Before the standstill margin the plan then rested at the
+// collision bound itself, the feed-forward (which holds the plan's acceleration at 0.2 s while
+// the plan releases the brake) closed the last centimetres and touched the leader at 0.06 m/s
+// at t = 6.0 s; with perfect tracking the ego crept on towards the bound at millimetres per
+// second (1.4 cm behind it at 12 s). Now both stop at least half a metre behind it (the margin is 1 m).
+TEST(ScriptedHazards, StopsBehindTheStoppedLeaderWithRoomToSpare) {
+  for (const Tracking tracking : {Tracking::kFeedForward, Tracking::kPerfect}) {
+    ClosedLoopConfig config;
+    config.tracking = tracking;
+    sim::SimConfig c = config.sim_config(0);
+    c.lanes = 1;
+    c.duration = 12.0;
+    c.faults.brake_time = 0.4;
+    c.faults.brake_decel = 6.0;
+    const PlannerParams params = *config.planner_params();
+    sim::SimVehicle ego = vehicle(0, 0.0, 0, 16.0, c.ego_length, c.ego_width);
+    ego.geometry = c.ego_geometry;
+    sim::Simulator sim(c, {ego, vehicle(1, 20.0, 0, 15.9, 5.0, 2.0)});
+    PlannerController controller(params, config);
+    const RunOutput out = run_closed_loop(config, sim, controller);
+    const char* name = to_string(tracking);
+    EXPECT_TRUE(out.metrics.collisions.empty())
+        << name << ": contact at t = " << out.metrics.collisions[0].time << " s, ego at "
+        << out.metrics.collisions[0].ego_speed << " m/s";
+    EXPECT_TRUE(out.metrics.completed) << name;
+    const double gap = (sim.vehicles()[1].state.x - 2.5) - (sim.ego().state.x + 0.5 * c.ego_length);
+    EXPECT_GT(gap, 0.5) << name;
+    EXPECT_LT(sim.ego().state.speed, 0.05) << name;  // at rest but for the asymptotic approach
+  }
+}
+
 }  // namespace
 }  // namespace asvp::eval
