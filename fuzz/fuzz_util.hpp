@@ -166,8 +166,8 @@ inline void decode_late_fields(ByteReader& r, PlannerParams& p, std::vector<Agen
       a.accel = r.number(-12.0, 4.0);
     }
   }
-  // Fields added after the mask above was full: a second mask, read only when bytes remain,
-  // so that every stored input decodes as before.
+  // Fields added after the mask above was full: a second mask from the bytes that remain
+  // after the first one's fields (a stored input that ended there decodes as before).
   if (r.empty()) return;
   const std::uint8_t more = r.u8();
   if ((more & 1U) != 0) p.standstill_gap = r.number(0.0, 4.0);

@@ -352,11 +352,13 @@ TEST(EmergencyTrajectory, RandomStatesAreContinuousAndEndAtRest) {
       EXPECT_LE(std::abs(p.s_jerk), params.emergency_jerk + 1e-6);
       EXPECT_LE(std::abs(p.d_jerk), emergency_lateral_jerk(params) + 1e-6);
     }
+    // Phase ends of the two axes closer than kKnotMerge (1e-6 s) share one knot, so a piece
+    // may hold its jerk up to 1e-6 s past a jerk change (|dj| <= 2 x 10 m/s^3): 2e-5 m/s^2.
     const std::vector<double>& knots = traj.s().knots();
     for (std::size_t i = 1; i + 1 < knots.size(); ++i) {
       for (int r = 0; r <= 2; ++r) {
-        EXPECT_NEAR(traj.s().evaluate(knots[i] - 1e-9, r), traj.s().evaluate(knots[i] + 1e-9, r), 1e-6);
-        EXPECT_NEAR(traj.d().evaluate(knots[i] - 1e-9, r), traj.d().evaluate(knots[i] + 1e-9, r), 1e-6);
+        EXPECT_NEAR(traj.s().evaluate(knots[i] - 1e-9, r), traj.s().evaluate(knots[i] + 1e-9, r), 2e-5);
+        EXPECT_NEAR(traj.d().evaluate(knots[i] - 1e-9, r), traj.d().evaluate(knots[i] + 1e-9, r), 2e-5);
       }
     }
   }

@@ -17,6 +17,7 @@ TEST(StandstillGap, FrontTargetRestsTheGapBehindAStandingCar) {
     PlannerParams params;
     ASSERT_EQ(PlannerParams{}.standstill_gap, 0.0);
     params.standstill_gap = gap;
+    params.standstill_margin = 0.0;  // the gap alone (the margin would add its 1 m: test_standstill_margin.cpp)
     const PlanResult r = Planner(params).plan(in);
     ASSERT_EQ(r.status, Status::kSuccess) << r.message;
     const Candidate& keep = r.candidates[static_cast<int>(Behavior::kKeep)];

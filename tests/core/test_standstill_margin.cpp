@@ -67,7 +67,7 @@ TEST(StandstillMargin, NeverReachesBehindWhereTheEgoCanStop) {
   // The ego at rest 0.3 m behind the collision bound (inside the margin): the occupancy stops
   // 1 cm ahead of it, the plan stands still rather than failing.
   PlanningInput in = test::straight_input(1, 0, 0.0);
-  test::add_agent(in, 5, 0, kBound - 0.3 + 4.94, 0.0);
+  test::add_agent(in, 5, 0, 0.3 + 4.94, 0.0);  // collision bound 0.3 m ahead of the ego centre
   const PlanResult r = Planner(PlannerParams{}).plan(in);
   ASSERT_EQ(r.status, Status::kSuccess) << r.message;
   const std::vector<double> standing = keep_voxel_ends(r);
@@ -86,9 +86,13 @@ TEST(StandstillMargin, NeverReachesBehindWhereTheEgoCanStop) {
   const std::vector<double> ends = keep_voxel_ends(m);
   ASSERT_FALSE(ends.empty());
   for (const double end : ends) EXPECT_NEAR(end, 9.0, 1e-9);  // 10 - 1, above the floor
+  // A margin of 5 m would reach behind the floor: clipped to it. (The voxels of the comfort
+  // limits; the plan itself then needs the braking reserve, whose harder limits have a nearer
+  // floor.)
   PlannerParams tight;
-  tight.standstill_margin = 5.0;  // would reach behind the floor: clipped to it
-  const PlanResult t = Planner(tight).plan(moving);
+  tight.standstill_margin = 5.0;
+  PlanResult t = m;
+  t.voxels = generate_voxels(m.scene, tight.effective_knots(), tight);
   const std::vector<double> clipped = keep_voxel_ends(t);
   ASSERT_FALSE(clipped.empty());
   for (const double end : clipped) EXPECT_NEAR(end, floor, 1e-9);
