@@ -166,6 +166,10 @@ inline void decode_late_fields(ByteReader& r, PlannerParams& p, std::vector<Agen
       a.accel = r.number(-12.0, 4.0);
     }
   }
+  if (r.empty()) return;
+  const std::uint8_t mask2 = r.u8();
+  if ((mask2 & 1U) != 0) p.pass_side_agents = !p.pass_side_agents;
+  if ((mask2 & 2U) != 0) p.side_agent_clearance = r.number(0.0, 2.0);
 }
 
 /// Lanes offset to the left of a base polyline by k * width (k = 0..lanes-1), neighbours linked.

@@ -167,6 +167,18 @@ struct PlannerParams {
   double lateral_prediction_time = 3.0;
   /// Agents moving sideways slower than this keep their d (perception noise on headings) [m/s].
   double lateral_prediction_min_speed = 0.5;
+  /// Vehicles reaching into the ego lane from a neighbour lane (our choice; false = every
+  /// footprint overlapping the lane by more than lane_overlap_min blocks it). true: a vehicle
+  /// whose centre is outside the ego lane, that keeps its d (lateral speed below
+  /// lateral_prediction_min_speed) and that leaves the ego at least ego_width +
+  /// side_agent_clearance of the lane does not occupy the ego lane; the C voxels its
+  /// occupancy meets end side_agent_clearance short of its near side instead (docs/pipeline.md,
+  /// "Vehicles reaching into the ego lane"). Recorded traffic rides lane lines: on US-101 such
+  /// vehicles beside or just ahead of the ego blocked the lane in 12 of the 16 failed
+  /// lane-keeping cases (docs/results.md).
+  bool pass_side_agents = true;
+  /// Lateral clearance the ego keeps to such a vehicle's near side [m].
+  double side_agent_clearance = 0.3;
 
   // --- numerics
   QpBackend qp_backend = QpBackend::kActiveSet; ///< Which solver solves the axis QPs.

@@ -54,6 +54,9 @@ struct FrenetAgent {
   /// Time from which the agent occupies R / C / L when in_lane is set [s]: 0 for a lane it is
   /// in at t = 0, the predicted entry time for a lane it moves into.
   std::array<double, 3> lane_from{0.0, 0.0, 0.0};
+  /// +1 (-1): a vehicle of the left (right) neighbour lane that reaches into the ego lane and
+  /// narrows its C voxels instead of occupying it (PlannerParams::pass_side_agents); 0 otherwise.
+  int beside = 0;
 
   /// Centre position at time t >= 0 [m]: constant velocity, or braking at accel to a stop.
   [[nodiscard]] double s_at(double t) const {
@@ -70,6 +73,10 @@ struct FrenetAgent {
   /// Half the extent of the footprint along s [m].
   [[nodiscard]] double half_extent_s() const {
     return 0.5 * (length * std::abs(std::cos(heading)) + width * std::abs(std::sin(heading)));
+  }
+  /// Half the extent of the footprint along d [m].
+  [[nodiscard]] double half_extent_d() const {
+    return 0.5 * (length * std::abs(std::sin(heading)) + width * std::abs(std::cos(heading)));
   }
   /// Centre lateral offset at time t >= 0 [m].
   [[nodiscard]] double d_at(double t) const {

@@ -317,6 +317,8 @@ void bind_params(py::module_& m) {
       .ASVP_RW(PlannerParams, lane_overlap_min)
       .ASVP_RW(PlannerParams, lateral_prediction_time)
       .ASVP_RW(PlannerParams, lateral_prediction_min_speed)
+      .ASVP_RW(PlannerParams, pass_side_agents)
+      .ASVP_RW(PlannerParams, side_agent_clearance)
       .ASVP_RW(PlannerParams, qp_backend)
       .ASVP_RW(PlannerParams, verification_tolerance)
       .ASVP_RW(PlannerParams, verification_dt)

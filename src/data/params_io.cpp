@@ -111,6 +111,8 @@ const std::vector<Field>& fields() {
       {"lane_overlap_min", &PlannerParams::lane_overlap_min},
       {"lateral_prediction_time", &PlannerParams::lateral_prediction_time},
       {"lateral_prediction_min_speed", &PlannerParams::lateral_prediction_min_speed},
+      {"pass_side_agents", &PlannerParams::pass_side_agents},
+      {"side_agent_clearance", &PlannerParams::side_agent_clearance},
       {"qp_backend", &PlannerParams::qp_backend},
       {"verification_tolerance", &PlannerParams::verification_tolerance},
       {"verification_dt", &PlannerParams::verification_dt},

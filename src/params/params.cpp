@@ -82,6 +82,7 @@ std::optional<ParamError> PlannerParams::validate() const {
       {"lane_overlap_min", lane_overlap_min, false},
       {"lateral_prediction_time", lateral_prediction_time, false},
       {"lateral_prediction_min_speed", lateral_prediction_min_speed, false},
+      {"side_agent_clearance", side_agent_clearance, false},
       {"verification_tolerance", verification_tolerance, true},
       {"verification_dt", verification_dt, true},
   };

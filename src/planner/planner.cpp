@@ -100,6 +100,17 @@ double lane_entry_time(const FrenetAgent& f, double half, const Interval& band, 
   return t;
 }
 
+// +1 (-1) when `f` is a vehicle of the lane left (right) of `band` that reaches into it and
+// leaves the ego room to pass beside it: its centre lies outside the band, it keeps its d, and
+// the band between its near edge and the far boundary is at least ego_width + clearance wide.
+// 0 otherwise (the agent occupies the band as usual).
+int side_agent_side(const FrenetAgent& f, double half, const Interval& band, double ego_width, double clearance) {
+  if (f.d_speed != 0.0 || !(clearance >= 0.0)) return 0;
+  if (f.d > band.hi && (f.d - half) - band.lo >= ego_width + clearance) return 1;
+  if (f.d < band.lo && band.hi - (f.d + half) >= ego_width + clearance) return -1;
+  return 0;
+}
+
 }  // namespace
 
 namespace detail {
@@ -346,6 +357,14 @@ void build_scene_into(const PlanningInput& input, const PlannerParams& params, S
           f.in_lane[t] = true;
           f.lane_from[t] = entry;
         }
+      }
+      // A neighbour-lane vehicle reaching into the ego lane, beside which the ego fits: it
+      // narrows the C voxels instead of blocking the lane (docs/pipeline.md, "Vehicles reaching
+      // into the ego lane").
+      if (t == static_cast<int>(LaneTag::kCurrent) && f.in_lane[t] && params.pass_side_agents &&
+          !(a.lane >= 0 && a.lane == band.lane_index)) {
+        f.beside = side_agent_side(f, half, band.d, params.ego_width, params.side_agent_clearance);
+        if (f.beside != 0) f.in_lane[t] = false;
       }
     }
     scene.agents.push_back(f);

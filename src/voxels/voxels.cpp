@@ -107,6 +107,49 @@ Interval current_lane_bounds(const Scene& scene, int layer, double lt, double ut
   return {std::min(corridor.lo, d0 - down), std::max(corridor.hi, d0 + up)};
 }
 
+namespace {
+// Narrows a C voxel of layers >= 1 (layer 0, the root, keeps the reachable band around the
+// initial state) beside the agents that reach into the ego lane from a neighbour lane
+// (FrenetAgent::beside) wherever their occupancy over the layer meets the voxel's s range:
+// the ego's centre keeps side_agent_clearance from their near edge (or, when it is already
+// nearer, comes no closer than where its lateral motion carries it anyway). false when the
+// voxel has no lateral room left.
+bool narrow_beside(const Scene& scene, const PlannerParams& params, Voxel& v) {
+  const double half_width = 0.5 * scene.ego_width;
+  const double d0 = scene.ego.d;
+  // How far the ego is carried towards either side whatever it does (as current_lane_bounds):
+  // the bounds never ask for more lateral motion than that.
+  const FrenetState& e = scene.ego;
+  double up = 0.0;
+  double down = 0.0;
+  if (params.lateral_reachability) {
+    const double acc = kForcedEffort * params.a_d_max;
+    const double jerk = kForcedEffort * params.j_d_max;
+    up = forced_excursion(e.d_dot, e.d_ddot, v.lt, v.ut, acc, jerk, params.v_d_max);
+    down = forced_excursion(-e.d_dot, -e.d_ddot, v.lt, v.ut, acc, jerk, params.v_d_max);
+  }
+  bool narrowed = false;
+  for (std::size_t a = 0; a < scene.agents.size(); ++a) {
+    const FrenetAgent& agent = scene.agents[a];
+    if (agent.beside == 0) continue;
+    const Occupancy o = agent_occupancy(agent, static_cast<int>(a), v.lt, v.ut, scene.ego_length,
+                                        params.safety_buffer);
+    if (!(std::min(o.s.hi, v.s.hi) > std::max(o.s.lo, v.s.lo))) continue;
+    const double half = agent.half_extent_d();
+    if (agent.beside > 0) {
+      // Centre positions keeping the clearance; when the ego is nearer, where it is carried.
+      const double edge = agent.d - half - half_width;
+      v.d.hi = std::min(v.d.hi, std::max(edge - params.side_agent_clearance, std::min(d0 + up, edge)));
+    } else {
+      const double edge = agent.d + half + half_width;
+      v.d.lo = std::max(v.d.lo, std::min(edge + params.side_agent_clearance, std::max(d0 - down, edge)));
+    }
+    narrowed = true;
+  }
+  return !narrowed || v.d.lo <= v.d.hi;
+}
+}  // namespace
+
 VoxelSet generate_voxels(const Scene& scene, const std::vector<double>& knots,
                          const PlannerParams& params) {
   VoxelSet set;
@@ -161,6 +204,7 @@ void generate_voxels_into(const Scene& scene, const std::vector<double>& knots,
         v.ut = layer.ut;
         v.s = range.s;
         v.d = d_bounds;
+        if (tag == LaneTag::kCurrent && i > 0 && !narrow_beside(scene, params, v)) continue;
         v.front_agent = range.front_agent;
         v.rear_agent = range.rear_agent;
         layer.voxels.push_back(v);

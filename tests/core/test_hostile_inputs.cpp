@@ -535,6 +535,7 @@ const NumberField kNumberFields[] = {
     {"lane_overlap_min", &PlannerParams::lane_overlap_min, false},
     {"lateral_prediction_time", &PlannerParams::lateral_prediction_time, false},
     {"lateral_prediction_min_speed", &PlannerParams::lateral_prediction_min_speed, false},
+    {"side_agent_clearance", &PlannerParams::side_agent_clearance, false},
     {"verification_tolerance", &PlannerParams::verification_tolerance, true},
     {"verification_dt", &PlannerParams::verification_dt, true},
 };
