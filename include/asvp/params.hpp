@@ -173,9 +173,8 @@ struct PlannerParams {
   /// lateral_prediction_min_speed) and that leaves the ego at least ego_width +
   /// side_agent_clearance of the lane does not occupy the ego lane; the C voxels its
   /// occupancy meets end side_agent_clearance short of its near side instead (docs/pipeline.md,
-  /// "Vehicles reaching into the ego lane"). Recorded traffic rides lane lines: on US-101 such
-  /// vehicles beside or just ahead of the ego blocked the lane in 12 of the 16 failed
-  /// lane-keeping cases (docs/results.md).
+  /// "Vehicles reaching into the ego lane"). Recorded traffic rides lane lines: on the US-101
+  /// replay such vehicles beside or just ahead of the ego blocked its lane (docs/results.md).
   bool pass_side_agents = true;
   /// Lateral clearance the ego keeps to such a vehicle's near side [m].
   double side_agent_clearance = 0.3;

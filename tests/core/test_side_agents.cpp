@@ -53,7 +53,9 @@ TEST(SideAgents, AVehicleReachingIntoTheLaneBesideTheEgoNarrowsTheLaneInsteadOfB
       EXPECT_EQ(v.front_agent, -1) << "layer " << layer.layer;  // no longer the lane's front agent
       // The agent's s occupancy over the layer (same speed as the ego: 3 +- 4.94 m ahead plus
       // its travel) always meets the voxel, which starts at the ego.
-      if (layer.layer > 0) EXPECT_LE(v.d.hi, 0.05 + 1e-9) << "layer " << layer.layer;
+      if (layer.layer > 0) {
+        EXPECT_LE(v.d.hi, 0.05 + 1e-9) << "layer " << layer.layer;
+      }
       EXPECT_LE(v.d.lo, v.d.hi) << "layer " << layer.layer;
     }
     EXPECT_EQ(c_voxels, 1) << "layer " << layer.layer;  // one free range: nothing blocks C
@@ -96,7 +98,9 @@ TEST(SideAgents, AVehicleOnlyNearTheLineDoesNotNarrowTheLane) {
   ASSERT_GE(voxels.layers.size(), 2u);
   for (std::size_t i = 1; i < voxels.layers.size(); ++i) {
     for (const Voxel& v : voxels.layers[i].voxels) {
-      if (v.lane == LaneTag::kCurrent) EXPECT_NEAR(v.d.hi, 0.8, 1e-9) << "layer " << i;
+      if (v.lane == LaneTag::kCurrent) {
+        EXPECT_NEAR(v.d.hi, 0.8, 1e-9) << "layer " << i;
+      }
     }
   }
 }
