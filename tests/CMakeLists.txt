@@ -15,7 +15,9 @@ function(asvp_add_test_suite name)
   target_compile_definitions(${name} PRIVATE
     ASVP_SHARED_DATA_DIR="${ASVP_SHARED_DATA_DIR}"
     ASVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    ASVP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    ASVP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    # The heaviest corpus tests plan a thinned corpus under the sanitizers (test_fast_path.cpp).
+    $<$<BOOL:${ASVP_SANITIZE}>:ASVP_TESTS_SANITIZED=1>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name})
 endfunction()
 
@@ -27,7 +29,11 @@ option(ASVP_BUILD_WIP_TESTS "Build the test suites that are still being finished
 
 # Heap allocations of the planning loop: its own executable, since it replaces the global
 # allocation functions with counting ones (the whole-cycle check only with the WIP suites).
-add_subdirectory(alloc)
+# Not under the sanitizers: AddressSanitizer owns malloc, and the counting replacement crashes
+# there (segmentation fault at test discovery).
+if(NOT ASVP_SANITIZE)
+  add_subdirectory(alloc)
+endif()
 
 if(TARGET asvp_data)
   file(GLOB DATA_TEST_SOURCES CONFIGURE_DEPENDS data/*.cpp)
@@ -43,7 +49,11 @@ if(TARGET asvp_eval)
 endif()
 
 # find_package(asvp) from an installed prefix, by a separate project.
-add_subdirectory(package)
+# Not under the sanitizers: the consumer project links the installed library without the
+# sanitizer runtime.
+if(NOT ASVP_SANITIZE)
+  add_subdirectory(package)
+endif()
 
 # Command-line and example checks live next to the tools (see apps/ and examples/).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND TARGET asvp_cli)

@@ -40,11 +40,23 @@ namespace {
 
 using test::dense_snapshot;
 
+// Under AddressSanitizer + UBSan (ASVP_TESTS_SANITIZED, about 10x slower) the CI job keeps
+// every third input of the corpus, spread over all its kinds and sizes, and the counts that
+// show the corpus reaches each path scale with it (docs/robustness.md, "Sanitizers").
+#ifdef ASVP_TESTS_SANITIZED
+constexpr int kCorpusStride = 3;
+#else
+constexpr int kCorpusStride = 1;
+#endif
+constexpr int at_least(int full_corpus_count) { return full_corpus_count / kCorpusStride; }
+
 std::vector<PlanningInput> corpus() {
-  std::vector<PlanningInput> inputs;
+  std::vector<PlanningInput> all;
   std::mt19937_64 rng(2024);
-  for (int i = 0; i < 150; ++i) inputs.push_back(test::random_snapshot(rng));
-  for (int i = 0; i < 60; ++i) inputs.push_back(dense_snapshot(rng, 10 + 2 * i));
+  for (int i = 0; i < 150; ++i) all.push_back(test::random_snapshot(rng));
+  for (int i = 0; i < 60; ++i) all.push_back(dense_snapshot(rng, 10 + 2 * i));
+  std::vector<PlanningInput> inputs;
+  for (std::size_t i = 0; i < all.size(); i += kCorpusStride) inputs.push_back(std::move(all[i]));
   return inputs;
 }
 
@@ -266,9 +278,9 @@ TEST(FastPath, PlanningCyclesAreBitIdenticalToTheReferenceCycle) {
       }
     }
   }
-  EXPECT_GT(compared, 1500);
-  EXPECT_GT(successes, 800);
-  EXPECT_GT(reserve_cycles, 5);  // the reserve pass is compared too
+  EXPECT_GT(compared, at_least(1500));
+  EXPECT_GT(successes, at_least(800));
+  EXPECT_GT(reserve_cycles, at_least(5));  // the reserve pass is compared too
 }
 
 // ------------------------------------------------------------------ stage by stage
@@ -324,7 +336,7 @@ std::vector<CorridorCase> corridor_cases() {
 
 TEST(FastPath, AxisQpBuilderGivesBuildAxisQpsProblemBitForBit) {
   const auto cases = corridor_cases();
-  ASSERT_GT(cases.size(), 500U);
+  ASSERT_GT(cases.size(), static_cast<std::size_t>(at_least(500)));
   // One builder for all cases and variants: the kept matrices must follow every change of
   // segment count, durations (uniform layers) and weights.
   detail::AxisQpBuilder builder;
@@ -401,7 +413,7 @@ std::vector<SolvedCase> solved_cases() {
 
 TEST(FastPath, CurveCacheEvaluatesBitIdentically) {
   const auto cases = solved_cases();
-  ASSERT_GT(cases.size(), 300U);
+  ASSERT_GT(cases.size(), static_cast<std::size_t>(at_least(300)));
   detail::CurveCache cache;
   for (std::size_t i = 0; i < cases.size(); i += 3) {
     for (const PiecewiseBezier* curve : {&cases[i].result.trajectory.s(), &cases[i].result.trajectory.d()}) {
@@ -474,7 +486,7 @@ TEST(FastPath, VerificationDecidesAndReportsLikeTheReference) {
       }
     }
   }
-  EXPECT_GT(failures_seen, 100);  // the corrupted trials do exercise the failure paths
+  EXPECT_GT(failures_seen, at_least(100));  // the corrupted trials do exercise the failure paths
 }
 
 // Collisions and curvature near the limit, constructed: an agent placed on the trajectory, and
@@ -509,8 +521,8 @@ TEST(FastPath, ScreensFallBackToTheExactChecksAtTheirBoundaries) {
     EXPECT_EQ(a_ref, a_fast) << i;
     hits += t_ref >= 0.0 ? 1 : 0;
   }
-  EXPECT_GT(hits, 20);
-  EXPECT_GT(curvature_failures, 5);
+  EXPECT_GT(hits, at_least(20));
+  EXPECT_GT(curvature_failures, at_least(5));
 }
 
 // ------------------------------------------------------------------ plan into a kept result
@@ -594,7 +606,7 @@ void expect_same_result(const PlanResult& a, const PlanResult& b, const std::str
 // plan(input) gives: nothing of an earlier cycle shows through.
 TEST(FastPath, PlanIntoAKeptResultEqualsAFreshPlan) {
   std::vector<PlanningInput> inputs = corpus();
-  inputs.resize(120);
+  inputs.resize(std::min<std::size_t>(inputs.size(), 120));
   // Input errors and an ego without a lane among them.
   PlanningInput bad_agent = inputs[3];
   test::add_agent(bad_agent, 7777, 0, 0.0, std::nan(""));
@@ -603,7 +615,7 @@ TEST(FastPath, PlanIntoAKeptResultEqualsAFreshPlan) {
   PlanningInput bad_lane = inputs[5];
   bad_lane.desired_lane = 42;
   for (int k = 0; k < 5; ++k) {
-    inputs.insert(inputs.begin() + 10 + 23 * k, k % 3 == 0 ? bad_agent : (k % 3 == 1 ? bad_road : bad_lane));
+    inputs.insert(inputs.begin() + static_cast<std::ptrdiff_t>(inputs.size() / 12 + inputs.size() / 5 * k), k % 3 == 0 ? bad_agent : (k % 3 == 1 ? bad_road : bad_lane));
   }
   std::mt19937_64 rng(99);
   std::shuffle(inputs.begin(), inputs.end(), rng);
@@ -620,8 +632,8 @@ TEST(FastPath, PlanIntoAKeptResultEqualsAFreshPlan) {
     }
   }
   // Successes, emergency trajectories and results without trajectory all occurred.
-  EXPECT_GT(statuses_seen[0], 300);
-  EXPECT_GT(statuses_seen[1], 10);
+  EXPECT_GT(statuses_seen[0], at_least(300));
+  EXPECT_GT(statuses_seen[1], at_least(10));
   EXPECT_GT(statuses_seen[2], 5);
 }
 
