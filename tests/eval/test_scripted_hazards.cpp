@@ -13,6 +13,23 @@ namespace {
 
 using test::vehicle;
 
+// One lane (no way round), the ego at 16 m/s and its leader `gap` m ahead (centre to centre) at
+// 15.9 m/s; from t = 0.4 s the leader brakes at 6 m/s^2 to a stop; 12 s.
+sim::SimConfig braking_leader_config(const ClosedLoopConfig& config) {
+  sim::SimConfig c = config.sim_config(0);
+  c.lanes = 1;
+  c.duration = 12.0;
+  c.faults.brake_time = 0.4;
+  c.faults.brake_decel = 6.0;
+  return c;
+}
+
+sim::Simulator braking_leader_scene(const sim::SimConfig& c, double gap) {
+  sim::SimVehicle ego = vehicle(0, 0.0, 0, 16.0, c.ego_length, c.ego_width);
+  ego.geometry = c.ego_geometry;  // the planner's wheelbase (ClosedLoopConfig::ego_from_planner)
+  return sim::Simulator(c, {ego, vehicle(1, gap, 0, 15.9, 5.0, 2.0)});
+}
+
 // The soak's braking leader (seed 5011) on one lane (no way round): the ego and its leader at
 // 16 m/s, 18 m apart centre to centre (13.06 m between the bumpers); at t = 0.4 s the leader
 // brakes at 6 m/s^2 to a stop. Braking from the next planning instant at the emergency stop's
@@ -21,15 +38,8 @@ using test::vehicle;
 // drive on, and hit it at 4.1 m/s.
 TEST(ScriptedHazards, BrakingLeaderIsNotHit) {
   ClosedLoopConfig config;
-  sim::SimConfig c = config.sim_config(0);
-  c.lanes = 1;
-  c.duration = 12.0;
-  c.faults.brake_time = 0.4;
-  c.faults.brake_decel = 6.0;
   const PlannerParams params = *config.planner_params();
-  sim::SimVehicle ego = vehicle(0, 0.0, 0, 16.0, c.ego_length, c.ego_width);
-  ego.geometry = c.ego_geometry;  // the planner's wheelbase (ClosedLoopConfig::ego_from_planner)
-  sim::Simulator sim(c, {ego, vehicle(1, 18.0, 0, 15.9, 5.0, 2.0)});
+  sim::Simulator sim = braking_leader_scene(braking_leader_config(config), 18.0);
   PlannerController controller(params, config);
   const RunOutput out = run_closed_loop(config, sim, controller);
   EXPECT_EQ(sim.fault_events().braking_id, 1);
@@ -51,15 +61,9 @@ TEST(ScriptedHazards, StopsBehindTheStoppedLeaderWithRoomToSpare) {
   for (const Tracking tracking : {Tracking::kFeedForward, Tracking::kPerfect}) {
     ClosedLoopConfig config;
     config.tracking = tracking;
-    sim::SimConfig c = config.sim_config(0);
-    c.lanes = 1;
-    c.duration = 12.0;
-    c.faults.brake_time = 0.4;
-    c.faults.brake_decel = 6.0;
+    const sim::SimConfig c = braking_leader_config(config);
     const PlannerParams params = *config.planner_params();
-    sim::SimVehicle ego = vehicle(0, 0.0, 0, 16.0, c.ego_length, c.ego_width);
-    ego.geometry = c.ego_geometry;
-    sim::Simulator sim(c, {ego, vehicle(1, 20.0, 0, 15.9, 5.0, 2.0)});
+    sim::Simulator sim = braking_leader_scene(c, 20.0);
     PlannerController controller(params, config);
     const RunOutput out = run_closed_loop(config, sim, controller);
     const char* name = to_string(tracking);
