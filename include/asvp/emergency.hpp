@@ -27,6 +27,9 @@ struct StopProfile {
 /// The profile bringing speed v0 to 0 (sign-aware: a negative v0 comes up to 0).
 /// @pre a_max > 0, j_max > 0, all finite.
 [[nodiscard]] StopProfile stop_profile(double v0, double a0, double a_max, double j_max);
+/// The largest |speed| of profile p on [t0, t1], times since its start [s] (0 after the stop).
+/// @pre 0 <= t0 <= t1, finite.
+[[nodiscard]] double stop_profile_peak_speed(const StopProfile& p, double t0, double t1);
 
 /// Lateral limits of the emergency stop: max(a_d_max, emergency_decel) [m/s^2] and
 /// max(j_d_max, emergency_jerk) [m/s^3].

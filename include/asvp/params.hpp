@@ -85,6 +85,18 @@ struct PlannerParams {
   /// a lateral correction of centimetres has a curvature far beyond the limit, and checking it
   /// there froze the ego after an emergency stop (docs/pipeline.md, section 6).
   double curvature_check_min_speed = 3.0;
+  /// Our choice (docs/pipeline.md, "Lateral speed tied to the longitudinal plan"; 0 = the
+  /// paper) [-]: on every segment the d QP keeps the lateral speed within this times the lowest
+  /// longitudinal speed of the segment's s plan (the tangent of the largest heading off the
+  /// lane: 0.35 is about 19 deg; above 5.7 m/s the bound is beyond v_d_max and does nothing),
+  /// but never below what a lateral stop from the initial lateral speed at a_d_max / j_d_max
+  /// needs there (couple_lateral_speed(), trajectory_qp.hpp). The paper's axes are independent,
+  /// so a plan standing still could move sideways at up to v_d_max, which no car can: in the
+  /// US-101 replay an ego re-centred sideways from standstill, its heading (from the velocity)
+  /// turned 0.8 rad within 0.1 s, and it slid into a car beside it (docs/results.md). A d QP
+  /// that the coupling makes infeasible is solved once more with the paper's limits
+  /// (Candidate::lateral_coupling_dropped).
+  double lateral_speed_ratio = 0.35;
 
   /// Predict an agent braking harder than braking_prediction_min_decel (Agent::accel, as
   /// perceived) to go on braking at that deceleration until it stands, in the voxels, the

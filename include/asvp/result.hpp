@@ -63,6 +63,9 @@ struct Candidate {
   int layers_used = 0;                     ///< Layers in the last attempt.
   int tail_removals = 0;                   ///< Voxels dropped before success or giving up.
   int qps_solved = 0;                      ///< QP solves spent on this candidate.
+  /// The last attempt's d QP was infeasible with the lateral speed tied to the s plan
+  /// (PlannerParams::lateral_speed_ratio) and was solved again with the axis limits alone.
+  bool lateral_coupling_dropped = false;
   double sequence_cost = 0.0;              ///< Edge costs of the used part of the sequence.
   double selection_cost = 0.0;             ///< What selection compared (with missing layers).
   double qp_objective = 0.0;               ///< s + d objective of the successful solve.

@@ -9,6 +9,7 @@
 /// (tests/core/test_qp_reduction.cpp compares both within tolerances).
 
 #include <Eigen/Core>
+#include <span>
 #include <vector>
 
 #include "asvp/corridor.hpp"
@@ -67,6 +68,24 @@ struct AxisState {
   double velocity = 0.0; ///< [m/s]
   double accel = 0.0;    ///< [m/s^2]
 };
+
+/// Ties the lateral speed to the longitudinal plan (PlannerParams::lateral_speed_ratio, our
+/// choice; the paper's axes are independent). For every segment i of `knots`, with s_points
+/// the 6 n position control points of the solved s plan [m] (any origin):
+///   B_i = max(ratio * vmin_i, 1.1 * E_i + 0.01 m/s),
+/// vmin_i the smallest velocity control point of segment i (derivative_map(1, dT_i), clamped at
+/// 0; by the convex hull property a lower bound of s_dot there) and E_i the largest |speed| on
+/// segment i of stop_profile(d0.velocity, d0.accel, a_d_max, j_d_max), the fastest lateral stop
+/// from the initial state (the margin because a quintic cannot follow that profile exactly).
+/// d_limits[i].velocity is intersected with [-B_i, B_i] on each side that is within
+/// +-v_d_max; a side that axis_limits() widened for the initial state stays as it is.
+/// Does nothing when ratio <= 0, when the sizes do not match (d_limits.size() != n,
+/// knots.size() != n + 1, s_points.size() != 6 n) or when d0 is not finite.
+/// @warning The result can still make the d QP infeasible (a corridor that needs lateral
+/// motion while s stands still); the planner then solves it with the unmodified limits.
+void couple_lateral_speed(const std::vector<double>& knots, std::span<const double> s_points,
+                          const AxisState& d0, const PlannerParams& params,
+                          std::vector<SegmentLimits>& d_limits);
 
 /// The QP of one axis. `limits` as returned by axis_limits() for the corridor's knots.
 /// Variables: the 6 position control points of every segment (actual positions, the paper's

@@ -20,6 +20,16 @@ struct VerificationReport {
   double worst_violation = 0.0; ///< Largest constraint violation seen [SI units of the check].
 };
 
+/// Below this planned speed the direction of the velocity says nothing about the footprint's
+/// orientation [m/s]: a plan creeping at centimetres per second has a velocity direction made
+/// of rounding and of lateral corrections of millimetres, while the car stands at whatever
+/// angle it stopped and can turn only by v * curvature. Verification then checks the footprint
+/// at the ego's heading at t = 0 (Scene::ego_heading). Closed-loop seed 1032 (density 1.5):
+/// the ego at 0.04 rad, 9 cm behind a stopped car at -0.06 rad, crept into it while its plans
+/// were checked along their velocity (~0 rad); with the velocity's direction at 1e-2 m/s, a
+/// box turned by 0.6 rad failed every plan that stood still.
+inline constexpr double kFootprintHeadingMinSpeed = 0.5;
+
 /// Every position / velocity / acceleration / jerk control point inside its corridor box and
 /// limits within tolerance, C2 at every joint, the initial state matched, curvature within the
 /// limit where the speed is at least curvature_check_min_speed, and no overlap of the ego

@@ -142,6 +142,7 @@ Json build(const PlanResult& r, const ResultJsonOptions& o) {
     cj["qp_objective"] = num(c.qp_objective);
     cj["layers_used"] = c.layers_used;
     cj["tail_removals"] = c.tail_removals;
+    cj["lateral_coupling_dropped"] = c.lateral_coupling_dropped;
     cj["qps_solved"] = c.qps_solved;
     if (c.sequence) {
       cj["sequence"] = Json{{"voxels", c.sequence->voxels},

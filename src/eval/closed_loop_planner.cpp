@@ -125,18 +125,21 @@ sim::EgoCommand PlannerController::plan(const sim::SimSnapshot& snapshot, CycleR
   const double horizon = trajectory.duration();
   if (im.tracking == Tracking::kPerfect) {
     const int steps = static_cast<int>(std::lround(snapshot.plan_period / snapshot.sim_dt));
+    double pose_heading = snapshot.ego.state.heading;
     for (int j = 1; j <= steps; ++j) {
       const TrajectoryPoint p = trajectory.at(std::min(j * snapshot.sim_dt, horizon));
       if (!p.cartesian_valid) break;  // the rest of the period by feed-forward
       sim::VehicleState s;
       s.x = p.x;
       s.y = p.y;
-      s.heading = p.heading;
+      const detail::PlacedOrientation o = detail::placed_orientation(p, pose_heading);
+      pose_heading = o.heading;
+      s.heading = o.heading;
       s.speed = std::max(p.speed, 0.0);
       s.accel = p.accel;
-      s.steering = std::atan(wheelbase * p.curvature);
+      s.steering = std::atan(wheelbase * o.curvature);
       s.slip = 0.0;
-      s.curvature = p.curvature;
+      s.curvature = o.curvature;
       command.placed.push_back(s);
     }
   }

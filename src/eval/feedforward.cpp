@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "asvp/verification.hpp"
+
 namespace asvp::eval::detail {
 
 namespace {
@@ -28,6 +30,11 @@ FeedForwardCommand feedforward_command(const Trajectory& plan, double feedforwar
     command.accel = std::min(command.accel, -v_start / t);
   }
   return command;
+}
+
+PlacedOrientation placed_orientation(const TrajectoryPoint& p, double previous) {
+  if (p.speed < kFootprintHeadingMinSpeed) return {previous, 0.0};
+  return {p.heading, p.curvature};
 }
 
 }  // namespace asvp::eval::detail

@@ -25,4 +25,19 @@ struct FeedForwardCommand {
 [[nodiscard]] FeedForwardCommand feedforward_command(const Trajectory& plan, double feedforward_time,
                                                      double wheelbase);
 
+/// Heading [rad] and curvature [1/m] of the ego that perfect tracking places on plan sample p.
+struct PlacedOrientation {
+  double heading = 0.0;
+  double curvature = 0.0;
+};
+
+/// p's heading and curvature, or, where p is slower than kFootprintHeadingMinSpeed, the heading
+/// `previous` (the ego's heading before the sample) and no curvature. A vehicle turns by
+/// v * curvature, so near standstill it keeps its heading, while the plan's heading there is
+/// the direction of a velocity of centimetres per second and its curvature the ratio of such
+/// rounding (-1102 1/m seen): placed along them the footprint turned 0.14 rad in 0.1 s at
+/// 0.07 m/s and touched a car passing beside (US-101 `15_1:v451:s0`, docs/results.md).
+/// Verification checks a slow plan's footprint at the initial heading the same way.
+[[nodiscard]] PlacedOrientation placed_orientation(const TrajectoryPoint& p, double previous);
+
 }  // namespace asvp::eval::detail

@@ -142,7 +142,10 @@ struct Motion {
   [[nodiscard]] CartesianState at(double tau, const CartesianState& fallback) const {
     if (kind == Kind::kPlan && trajectory) {
       const TrajectoryPoint p = trajectory->at(std::min(tau, trajectory->duration()));
-      if (p.cartesian_valid) return CartesianState{p.x, p.y, p.heading, std::max(0.0, p.speed), p.accel, p.curvature};
+      if (p.cartesian_valid) {
+        const detail::PlacedOrientation o = detail::placed_orientation(p, fallback.heading);
+        return CartesianState{p.x, p.y, o.heading, std::max(0.0, p.speed), p.accel, o.curvature};
+      }
       return fallback;
     }
     return cartesian_of(sim::bicycle_step(start, accel, steering, tau, geometry));

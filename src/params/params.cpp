@@ -58,6 +58,7 @@ std::optional<ParamError> PlannerParams::validate() const {
       {"emergency_jerk", emergency_jerk, true},
       {"curvature_max", curvature_max, true},
       {"curvature_check_min_speed", curvature_check_min_speed, false},
+      {"lateral_speed_ratio", lateral_speed_ratio, false},
       {"braking_prediction_min_decel", braking_prediction_min_decel, false},
       {"response_time", response_time, false},
       {"w_front", w_front, false},

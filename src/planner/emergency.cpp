@@ -132,6 +132,28 @@ double emergency_lateral_jerk(const PlannerParams& params) {
   return std::max(params.j_d_max, params.emergency_jerk);
 }
 
+double stop_profile_peak_speed(const StopProfile& p, double t0, double t1) {
+  const AxisKinematics start{0.0, p.v0, p.a0};
+  double peak = std::max(std::abs(profile_state(p, start, t0).v), std::abs(profile_state(p, start, t1).v));
+  // Inside [t0, t1] the speed (C1, piecewise quadratic) has its extrema where a = 0: within a
+  // phase of non-zero jerk at tau = -a / j.
+  AxisKinematics state = start;
+  double begin = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const double d = p.durations[k];
+    const double j = p.jerks[k];
+    if (j != 0.0) {
+      const double tau = -state.a / j;
+      if (tau >= 0.0 && tau <= d && begin + tau >= t0 && begin + tau <= t1) {
+        peak = std::max(peak, std::abs(advance(state, j, tau).v));
+      }
+    }
+    state = advance(state, j, d);
+    begin += d;
+  }
+  return peak;
+}
+
 StopProfile stop_profile(double v0, double a0, double a_max, double j_max) {
   StopProfile p;
   p.v0 = v0;

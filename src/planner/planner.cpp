@@ -407,6 +407,7 @@ struct CandidateWorkspace {
   Corridor local;                        // the same with s relative to the ego
   std::vector<double> knots;             // of the current length
   std::vector<SegmentLimits> s_limits, d_limits;
+  std::vector<SegmentLimits> d_coupled;  // d_limits with the lateral speed tied to the s plan
   std::vector<SegmentLimits> comfort_limits;  // braking-reserve pass: the comfort s limits
   detail::AxisQpBuilder qp;              // the axis QPs (constant matrices kept)
   detail::VerificationWorkspace verification;
@@ -535,7 +536,6 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
     }
     detail::axis_limits_into(Axis::kD, knots, d0.velocity, d0.accel, params, ws.d_limits);
     const auto& s_limits = ws.s_limits;
-    const auto& d_limits = ws.d_limits;
     Corridor& local = ws.local;
     local = corridor;
     for (CorridorSegment& seg : local.segments) {
@@ -544,13 +544,13 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
       seg.hard_front_limit -= s_origin;
     }
     const ReducedAxisQp& qs = ws.qp.build_reduced(Axis::kS, local, s0, s_limits, params);
-    const ReducedAxisQp& qd = ws.qp.build_reduced(Axis::kD, corridor, d0, d_limits, params);
     timing.qp_build_us += micros_since(t_build);
     cand.corridor = corridor;
     cand.layers_used = len;
     cand.tail_removals = full_len - len;
+    cand.lateral_coupling_dropped = false;
 
-    const auto t_solve = Clock::now();
+    auto t_solve = Clock::now();
     if (ws.xs.size() <= static_cast<std::size_t>(len)) {
       ws.xs.resize(static_cast<std::size_t>(len) + 1);
       ws.xd.resize(static_cast<std::size_t>(len) + 1);
@@ -558,13 +558,43 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
     }
     QpSolution& xs = ws.xs[static_cast<std::size_t>(len)];
     QpSolution& xd = ws.xd[static_cast<std::size_t>(len)];
-    (void)solve_axis_qp(solver, qs, ws.ys[static_cast<std::size_t>(len)], xs);
+    QpSolution& ys = ws.ys[static_cast<std::size_t>(len)];
+    (void)solve_axis_qp(solver, qs, ys, xs);
     ++cand.qps_solved;
-    if (xs.status == QpStatus::kSolved) {
-      (void)solve_axis_qp(solver, qd, ws.ys[static_cast<std::size_t>(len)], xd);
-      ++cand.qps_solved;
-    }
     timing.qp_solve_us += micros_since(t_solve);
+    // The d limits: tied to the s plan just solved (lateral_speed_ratio), or, when that leaves
+    // the d QP infeasible, the axis limits alone.
+    const std::vector<SegmentLimits>* d_used = &ws.d_limits;
+    if (xs.status == QpStatus::kSolved) {
+      const bool coupled = params.lateral_speed_ratio > 0.0;
+      if (coupled) {
+        t_build = Clock::now();
+        ws.d_coupled = ws.d_limits;
+        couple_lateral_speed(knots, std::span<const double>(xs.x.data(), static_cast<std::size_t>(xs.x.size())),
+                             d0, params, ws.d_coupled);
+        d_used = &ws.d_coupled;
+        timing.qp_build_us += micros_since(t_build);
+      }
+      t_build = Clock::now();
+      const ReducedAxisQp* qd = &ws.qp.build_reduced(Axis::kD, corridor, d0, *d_used, params);
+      timing.qp_build_us += micros_since(t_build);
+      t_solve = Clock::now();
+      (void)solve_axis_qp(solver, *qd, ys, xd);
+      ++cand.qps_solved;
+      timing.qp_solve_us += micros_since(t_solve);
+      if (coupled && xd.status != QpStatus::kSolved) {
+        d_used = &ws.d_limits;
+        cand.lateral_coupling_dropped = true;
+        t_build = Clock::now();
+        qd = &ws.qp.build_reduced(Axis::kD, corridor, d0, *d_used, params);
+        timing.qp_build_us += micros_since(t_build);
+        t_solve = Clock::now();
+        (void)solve_axis_qp(solver, *qd, ys, xd);
+        ++cand.qps_solved;
+        timing.qp_solve_us += micros_since(t_solve);
+      }
+    }
+    const auto& d_limits = *d_used;
     if (xs.status != QpStatus::kSolved || xd.status != QpStatus::kSolved) {
       cand.failure = CandidateFailure::kQpFailed;
       // Into the kept string (no temporary).
@@ -633,6 +663,7 @@ void reset_candidate(Candidate& cand, Behavior behavior) {
   cand.layers_used = 0;
   cand.tail_removals = 0;
   cand.qps_solved = 0;
+  cand.lateral_coupling_dropped = false;
   cand.sequence_cost = 0.0;
   cand.selection_cost = 0.0;
   cand.qp_objective = 0.0;

@@ -92,14 +92,8 @@ void agents_near(const Trajectory& trajectory, const Scene& scene, double end, s
   }
 }
 
-/// Below this planned speed the direction of the velocity says nothing about the footprint's
-/// orientation [m/s]: a plan creeping at centimetres per second has a velocity direction made
-/// of rounding and of lateral corrections of millimetres, while the car stands at whatever
-/// angle it stopped and can turn only by v * curvature. Closed-loop seed 1032 (density 1.5):
-/// the ego at 0.04 rad, 9 cm behind a stopped car at -0.06 rad, crept into it while its plans
-/// were checked along their velocity (~0 rad); with the velocity's direction at 1e-2 m/s, a
-/// box turned by 0.6 rad failed every plan that stood still.
-constexpr double kSlowSpeed = 0.5;
+/// kFootprintHeadingMinSpeed (verification.hpp) under a short name.
+constexpr double kSlowSpeed = kFootprintHeadingMinSpeed;
 
 /// The ego footprint at one instant: along the planned velocity or, when slower than
 /// kSlowSpeed, at the heading the ego has at t = 0 (Scene::ego_heading).

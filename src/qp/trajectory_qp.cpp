@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "asvp/bezier.hpp"
+#include "asvp/emergency.hpp"
 #include "bezier/fixed_derivative_map.hpp"
 #include "qp/axis_qp_builder.hpp"
 
@@ -142,6 +143,45 @@ QpProblem invalid_problem() {
 }
 
 }  // namespace
+
+void couple_lateral_speed(const std::vector<double>& knots, std::span<const double> s_points,
+                          const AxisState& d0, const PlannerParams& params,
+                          std::vector<SegmentLimits>& d_limits) {
+  const double ratio = params.lateral_speed_ratio;
+  if (!(ratio > 0.0)) {
+    return;
+  }
+  const std::size_t n = d_limits.size();
+  if (n == 0 || knots.size() != n + 1 || s_points.size() != static_cast<std::size_t>(kCp) * n ||
+      !std::isfinite(d0.velocity) || !std::isfinite(d0.accel) || !(params.a_d_max > 0.0) ||
+      !(params.j_d_max > 0.0)) {
+    return;
+  }
+  // What bringing the initial lateral speed to rest needs, with the margin of a quintic that
+  // cannot follow the constant-jerk profile exactly.
+  constexpr double kStopFactor = 1.1;
+  constexpr double kStopFloor = 0.01;  // [m/s]
+  const StopProfile stop = stop_profile(d0.velocity, d0.accel, params.a_d_max, params.j_d_max);
+  const double t0 = knots.front();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double h = knots[i + 1] - knots[i];
+    if (!(h > 0.0) || !std::isfinite(h)) {
+      return;
+    }
+    const Eigen::Map<const Eigen::Matrix<double, kCp, 1>> c(s_points.data() + kCp * i);
+    const Eigen::Matrix<double, kCp - 1, 1> velocity = detail::fixed_derivative_map(1, h).topRows<kCp - 1>() * c;
+    const double slowest = std::max(0.0, velocity.minCoeff());
+    const double need = stop_profile_peak_speed(stop, knots[i] - t0, knots[i + 1] - t0);
+    const double bound = std::max(ratio * slowest, kStopFactor * need + kStopFloor);
+    Interval& v = d_limits[i].velocity;
+    if (v.hi <= params.v_d_max) {
+      v.hi = std::min(v.hi, bound);
+    }
+    if (v.lo >= -params.v_d_max) {
+      v.lo = std::max(v.lo, -bound);
+    }
+  }
+}
 
 std::vector<double> corridor_knots(const Corridor& corridor) {
   std::vector<double> knots;

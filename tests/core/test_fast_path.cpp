@@ -165,7 +165,7 @@ ReferenceCandidate reference_candidate(const VoxelSequence& seq, const VoxelSet&
       const auto capped = axis_limits(Axis::kS, knots, s0.velocity, s0.accel, *comfort);
       for (std::size_t k = 0; k < s_limits.size(); ++k) s_limits[k].acceleration.hi = capped[k].acceleration.hi;
     }
-    const auto d_limits = axis_limits(Axis::kD, knots, d0.velocity, d0.accel, params);
+    const auto d_axis = axis_limits(Axis::kD, knots, d0.velocity, d0.accel, params);
     Corridor local = corridor;
     for (CorridorSegment& seg : local.segments) {
       seg.s = {seg.s.lo - s_origin, seg.s.hi - s_origin};
@@ -175,15 +175,25 @@ ReferenceCandidate reference_candidate(const VoxelSequence& seq, const VoxelSet&
     // Both paths solve the reduced QP (equalities eliminated); tests/core/test_qp_reduction.cpp
     // compares it with the full formulation within tolerances.
     const ReducedAxisQp qs = reduce_axis_qp(build_axis_qp(Axis::kS, local, s0, s_limits, params), local);
-    const ReducedAxisQp qd =
-        reduce_axis_qp(build_axis_qp(Axis::kD, corridor, d0, d_limits, params), corridor);
     cand.layers_used = len;
     QpSolution ys, xs, xd;
     (void)solve_axis_qp(solver, qs, ys, xs);
     ++cand.qps_solved;
+    // The d limits tied to the s plan (lateral_speed_ratio); the axis limits alone when the
+    // d QP is not solved with them.
+    std::vector<SegmentLimits> d_limits = d_axis;
     if (xs.status == QpStatus::kSolved) {
-      (void)solve_axis_qp(solver, qd, ys, xd);
+      couple_lateral_speed(knots, std::span<const double>(xs.x.data(), static_cast<std::size_t>(xs.x.size())),
+                           d0, params, d_limits);
+      (void)solve_axis_qp(solver, reduce_axis_qp(build_axis_qp(Axis::kD, corridor, d0, d_limits, params), corridor),
+                          ys, xd);
       ++cand.qps_solved;
+      if (params.lateral_speed_ratio > 0.0 && xd.status != QpStatus::kSolved) {
+        d_limits = d_axis;
+        (void)solve_axis_qp(solver, reduce_axis_qp(build_axis_qp(Axis::kD, corridor, d0, d_limits, params), corridor),
+                            ys, xd);
+        ++cand.qps_solved;
+      }
     }
     if (xs.status != QpStatus::kSolved || xd.status != QpStatus::kSolved) {
       cand.failure = CandidateFailure::kQpFailed;
