@@ -192,7 +192,11 @@ struct PlannerParams {
   /// 0 = every agent keeps its d (the paper's constant-velocity prediction along the lane).
   double lateral_prediction_time = 3.0;
   /// Agents moving sideways slower than this keep their d (perception noise on headings) [m/s].
-  double lateral_prediction_min_speed = 0.5;
+  /// 0.8: above the 99th percentile (0.72 m/s) of the lateral speed that the recorded US-101
+  /// headings imply against the vehicles' courses (scripts/heading_noise.py); with 0.5 (3.3 %
+  /// of those states above it) noisy headings predicted cut-ins that failed 3 lane-keeping
+  /// replays (docs/results.md).
+  double lateral_prediction_min_speed = 0.8;
   /// Vehicles reaching into the ego lane from a neighbour lane (our choice; false = every
   /// footprint overlapping the lane by more than lane_overlap_min blocks it). true: a vehicle
   /// whose centre is outside the ego lane, that keeps its d (lateral speed below
