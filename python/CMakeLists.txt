@@ -82,13 +82,42 @@ if(ASVP_BUILD_TESTS)
   if(TARGET asvp_cli)
     list(APPEND ASVP_PY_TEST_ENV "ASVP_CLI=$<TARGET_FILE:asvp_cli>")
   endif()
+  # Under the sanitizers (ASVP_SANITIZE, the sanitize preset) the module is instrumented with
+  # ASan + UBSan, and Debian's interpreter is not: the runtimes must be loaded first, so the tests
+  # preload them (g++'s libasan / libubsan). CPython frees little at exit, so LeakSanitizer is
+  # off for these tests only (the C++ suites keep it); any other ASan report aborts the
+  # interpreter (abort_on_error), and UBSan is -fno-sanitize-recover, so a sanitizer error in
+  # the extension fails the test. docs/robustness.md, "Sanitizers".
+  if(ASVP_SANITIZE)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      message(FATAL_ERROR "ASVP_SANITIZE with ASVP_BUILD_PYTHON needs g++ (the preloaded runtimes are g++'s)")
+    endif()
+    set(ASVP_PY_PRELOAD)
+    foreach(rt libasan.so libubsan.so)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${rt}
+        OUTPUT_VARIABLE rt_path OUTPUT_STRIP_TRAILING_WHITESPACE)
+      if(NOT IS_ABSOLUTE "${rt_path}" OR NOT EXISTS "${rt_path}")
+        message(FATAL_ERROR "ASVP_SANITIZE: ${CMAKE_CXX_COMPILER} -print-file-name=${rt} gave '${rt_path}'")
+      endif()
+      get_filename_component(rt_path "${rt_path}" REALPATH)
+      list(APPEND ASVP_PY_PRELOAD "${rt_path}")
+    endforeach()
+    string(REPLACE ";" ":" ASVP_PY_PRELOAD "${ASVP_PY_PRELOAD}")
+    # pytest's default fd-level capture would swallow the report of a run that the sanitizer
+    # aborts: capture sys.stdout / sys.stderr only, so the report reaches CTest's output.
+    set(ASVP_PY_PYTEST_CAPTURE --capture=sys)
+    list(APPEND ASVP_PY_TEST_ENV
+      "LD_PRELOAD=${ASVP_PY_PRELOAD}"
+      "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
+      "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  endif()
   # One CTest test per test file; pytest's exit status is the test's result (a failing or
   # missing test fails it: exit 5 "no tests collected" counts as a failure too).
   file(GLOB ASVP_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(test ${ASVP_PY_TESTS})
     get_filename_component(stem ${test} NAME_WE)
     add_test(NAME python.${stem}
-      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider -rs ${test}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider -rs ${ASVP_PY_PYTEST_CAPTURE} ${test}
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(python.${stem} PROPERTIES ENVIRONMENT "${ASVP_PY_TEST_ENV}" TIMEOUT 900
       LABELS python)
