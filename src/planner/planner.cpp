@@ -575,23 +575,20 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
         d_used = &ws.d_coupled;
         timing.qp_build_us += micros_since(t_build);
       }
-      t_build = Clock::now();
-      const ReducedAxisQp* qd = &ws.qp.build_reduced(Axis::kD, corridor, d0, *d_used, params);
-      timing.qp_build_us += micros_since(t_build);
-      t_solve = Clock::now();
-      (void)solve_axis_qp(solver, *qd, ys, xd);
-      ++cand.qps_solved;
-      timing.qp_solve_us += micros_since(t_solve);
+      const auto solve_d = [&] {
+        t_build = Clock::now();
+        const ReducedAxisQp& qd = ws.qp.build_reduced(Axis::kD, corridor, d0, *d_used, params);
+        timing.qp_build_us += micros_since(t_build);
+        t_solve = Clock::now();
+        (void)solve_axis_qp(solver, qd, ys, xd);
+        ++cand.qps_solved;
+        timing.qp_solve_us += micros_since(t_solve);
+      };
+      solve_d();
       if (coupled && xd.status != QpStatus::kSolved) {
         d_used = &ws.d_limits;
         cand.lateral_coupling_dropped = true;
-        t_build = Clock::now();
-        qd = &ws.qp.build_reduced(Axis::kD, corridor, d0, *d_used, params);
-        timing.qp_build_us += micros_since(t_build);
-        t_solve = Clock::now();
-        (void)solve_axis_qp(solver, *qd, ys, xd);
-        ++cand.qps_solved;
-        timing.qp_solve_us += micros_since(t_solve);
+        solve_d();
       }
     }
     const auto& d_limits = *d_used;
