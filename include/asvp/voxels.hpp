@@ -91,7 +91,7 @@ void free_ranges_into(const Interval& reach, std::vector<Occupancy>& occupancies
 
 /// The lateral bounds of a C voxel of layer [lt, ut]: the lane corridor (the C band shrunk by
 /// half the ego width), stretched to every position the ego cannot avoid during the layer
-/// under the jerk-limited lateral motion (forced_excursion at 70 % of the limits); layer 0
+/// under the jerk-limited lateral motion (forced_excursion at 40 % of the limits); layer 0
 /// takes the reachable band (method-notes 2). Our refinement of the paper's rule ("the
 /// reachable band where the corridor is unreachable at lt or ut"), whose reach ignores the
 /// jerk ramp: see docs/pipeline.md.

@@ -72,8 +72,17 @@ void free_ranges_into(const Interval& reach, std::vector<Occupancy>& occupancies
 }
 
 namespace {
-// Share of the lateral acceleration and jerk limits assumed for the forced excursion.
+// Share of the lateral acceleration and jerk limits assumed for the forced excursion beside an
+// agent reaching into the ego lane (narrow_beside): the bound there keeps the ego away from
+// the agent, so it assumes a firm push back.
 constexpr double kForcedEffort = 0.7;
+// The same share for the lane corridor of the C voxels (current_lane_bounds), lower: the
+// corridor asks an ego outside it back in no faster than a push at 40 % of the limits would
+// bring it. At 70 % (as beside agents) an ego starting 0.5 m outside the corridor was made to
+// re-centre at up to 1.2 m/s, and with a car reaching into the lane on the other side the d QP
+// had no room to stop that motion: tail removal then kept a two-layer plan that carried the
+// ego on towards the car (US-101 11_1:v136 and 6_1:v408, docs/results.md, session 8).
+constexpr double kLaneCorridorEffort = 0.4;
 // Room left in front of the ego's own stopping point when standstill_margin is clipped [m]:
 // the voxel ahead of a standing ego must keep a positive length (free_ranges_into drops a
 // free stretch that ends where it begins).
@@ -129,10 +138,11 @@ Interval current_lane_bounds(const Scene& scene, int layer, double lt, double ut
   // corridor where the reach meets it at lt and ut, else the whole reachable band) takes the
   // reach without the jerk ramp: the corridor then counts as reachable where no trajectory of
   // the QP gets into it, and the d QP is infeasible during every lane change that moves fast.
-  // The push is taken at kForcedEffort of the limits: the quintic's control-point bounds
-  // cannot follow the bang-bang jerk of the extreme motion.
-  const double a = kForcedEffort * params.a_d_max;
-  const double j = kForcedEffort * params.j_d_max;
+  // The push is taken at kLaneCorridorEffort of the limits: the quintic's control-point bounds
+  // cannot follow the bang-bang jerk of the extreme motion, and a return into the corridor
+  // need not be hurried (see the constant).
+  const double a = kLaneCorridorEffort * params.a_d_max;
+  const double j = kLaneCorridorEffort * params.j_d_max;
   const double up = forced_excursion(e.d_dot, e.d_ddot, lt, ut, a, j, params.v_d_max);
   const double down = forced_excursion(-e.d_dot, -e.d_ddot, lt, ut, a, j, params.v_d_max);
   // The lowest motion's highest point bounds from above, the highest motion's lowest point

@@ -170,17 +170,18 @@ TEST(Voxels, ForcedExcursionStretchesTheCurrentLaneBand) {
   PlannerParams p;
   Scene scene = free_scene(15.0);
   scene.ego.d = 3.0;  // far outside the corridor [-0.8, 0.8], at rest laterally
-  // Layer [0.4, 0.9]: the lowest motion (jerk -1.4, 70 % of the limit) is highest at 0.4:
-  // 3 - 1.4 * 0.4^3 / 6; nothing forces the ego above the corridor's lower edge.
+  // Layer [0.4, 0.9]: the lowest motion (jerk -0.8, 40 % of the limit) is highest at 0.4:
+  // 3 - 0.8 * 0.4^3 / 6; nothing forces the ego above the corridor's lower edge.
   const Interval b1 = current_lane_bounds(scene, 1, 0.4, 0.9, p);
   EXPECT_NEAR(b1.lo, -0.8, 1e-12);
-  EXPECT_NEAR(b1.hi, 3.0 - 1.4 * 0.064 / 6.0, 1e-6);
-  // Layer [2.2, 3.0]: jerk -1.4 to a = -1.4 at t = 1 (v = -0.7), hold to t = 1 + 0.6 / 1.4
-  // (v = -1.3), ease off towards v = -2: at 2.2 the lowest motion is 1.97421 below d0
-  // (hand-integrated), still above the corridor: the bound is stretched to it.
+  EXPECT_NEAR(b1.hi, 3.0 - 0.8 * 0.064 / 6.0, 1e-6);
+  // Layer [2.2, 3.0]: jerk -0.8 to a = -0.8 at t = 1 (v = -0.4, 0.8 / 6 covered), hold until
+  // the ease-off towards v = -2 (at v = -1.6, t = 2.5): at 2.2 the lowest motion is
+  // 0.8 / 6 + 0.4 * 1.2 + 0.4 * 1.2^2 below d0 (hand-integrated), still above the corridor:
+  // the bound is stretched to it.
   const Interval b4 = current_lane_bounds(scene, 4, 2.2, 3.0, p);
   EXPECT_NEAR(b4.lo, -0.8, 1e-12);
-  EXPECT_NEAR(b4.hi, 3.0 - 1.974215, 1e-4);
+  EXPECT_NEAR(b4.hi, 3.0 - (0.8 / 6.0 + 0.48 + 0.576), 1e-6);
   // Layer 0 holds the reachable band, so the initial state lies in the root voxel.
   const Interval b0 = current_lane_bounds(scene, 0, 0.0, 0.4, p);
   EXPECT_TRUE(b0.contains(3.0));
@@ -189,11 +190,11 @@ TEST(Voxels, ForcedExcursionStretchesTheCurrentLaneBand) {
   const Interval in_lane = current_lane_bounds(scene, 3, 1.5, 2.2, p);
   EXPECT_NEAR(in_lane.lo, -0.8, 1e-12);
   EXPECT_NEAR(in_lane.hi, 0.8, 1e-12);
-  // Moving at 0.8 m/s towards the upper edge from 0.5: jerk -1.4 for 1 s (v = 0.1, 0.8 - 1.4 / 6
-  // covered), then braking at 1.4 m/s^2 to rest (0.1^2 / 2.8 more).
+  // Moving at 0.8 m/s towards the upper edge from 0.5: jerk -0.8 for 1 s (v = 0.4, 0.8 - 0.8 / 6
+  // covered), then braking at 0.8 m/s^2 to rest (0.4^2 / 1.6 more, at t = 1.5).
   scene.ego.d = 0.5;
   scene.ego.d_dot = 0.8;
-  const double peak = 0.5 + 0.8 - 1.4 / 6.0 + 0.01 / 2.8;
+  const double peak = 0.5 + 0.8 - 0.8 / 6.0 + 0.16 / 1.6;
   EXPECT_NEAR(current_lane_bounds(scene, 2, 0.9, 1.5, p).hi, peak, 1e-6);
   // STV: no lateral reachability, corridor extended to hold d0 in layer 0 only.
   scene.ego.d = 3.0;
