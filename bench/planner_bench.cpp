@@ -56,7 +56,8 @@ private:
 
 /// The stage inputs of one corpus item.
 struct QpJob {
-  QpProblem s, d;
+  QpProblem s, d;                 ///< the full formulation (build_axis_qp, the reference)
+  ReducedAxisQp s_reduced, d_reduced; ///< what the planner solves (reduce_axis_qp)
   int segments = 0;
 };
 struct VerifyJob {
@@ -94,6 +95,8 @@ QpJob make_qp_job(const Corridor& corridor, const Scene& scene, const PlannerPar
   QpJob job;
   job.s = build_axis_qp(Axis::kS, local, s0, *s_limits, params);
   job.d = build_axis_qp(Axis::kD, corridor, d0, *d_limits, params);
+  job.s_reduced = reduce_axis_qp(job.s, local);
+  job.d_reduced = reduce_axis_qp(job.d, corridor);
   job.segments = static_cast<int>(corridor.segments.size());
   return job;
 }
@@ -218,32 +221,45 @@ void BM_Stage_QpBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_Stage_QpBuild);
 
-// One axis QP per iteration (s and d alternating); arg 0 = backend, arg 1 = segments (0 = all).
+// One axis QP per iteration (s and d alternating); arg 0 = backend, arg 1 = segments (0 = all),
+// arg 2 = formulation: 1 = the reduced problem the planner solves (solve_axis_qp, the
+// solutions kept as in the planner), 0 = the full formulation (build_axis_qp: twice the
+// variables and the continuity equalities; the reference the reduced one is tested against).
+// The planner's first attempt of each candidate, without its lateral speed coupling.
 void BM_Stage_QpSolve(benchmark::State& state) {
   const auto& in = stage_inputs();
   const auto backend = static_cast<QpBackend>(state.range(0));
   const int segments = static_cast<int>(state.range(1));
+  const bool reduced = state.range(2) != 0;
   std::vector<const QpProblem*> problems;
+  std::vector<const ReducedAxisQp*> reduced_problems;
   for (const QpJob& job : in.qps) {
     if (segments > 0 && job.segments != segments) continue;
     problems.push_back(&job.s);
     problems.push_back(&job.d);
+    reduced_problems.push_back(&job.s_reduced);
+    reduced_problems.push_back(&job.d_reduced);
   }
   if (problems.empty()) {
     state.SkipWithError("no QP of that size in the corpus");
     return;
   }
   auto solver = make_qp_solver(backend);
-  state.SetLabel(std::string(solver->name()) + (segments > 0 ? ", n = " + std::to_string(segments) : ", all n"));
+  state.SetLabel(std::string(solver->name()) +
+                 (segments > 0 ? ", n = " + std::to_string(segments) : ", all n") +
+                 (reduced ? ", reduced (planner)" : ", full formulation"));
   Sampler sampler(1 << 16);
   std::size_t k = 0;
   long failed = 0;
+  QpSolution y;
+  QpSolution x;
   for (auto _ : state) {
     const auto t = Clock::now();
-    QpSolution x = solver->solve(*problems[k]);
+    const QpStatus status = reduced ? solve_axis_qp(*solver, *reduced_problems[k], y, x)
+                                    : solver->solve_into(*problems[k], x);
     benchmark::DoNotOptimize(x);
     sampler.add(t);
-    failed += x.status == QpStatus::kSolved ? 0 : 1;
+    failed += status == QpStatus::kSolved ? 0 : 1;
     k = (k + 1) % problems.size();
   }
   sampler.report(state);
@@ -251,10 +267,12 @@ void BM_Stage_QpSolve(benchmark::State& state) {
   state.counters["failed"] = static_cast<double>(failed);
 }
 BENCHMARK(BM_Stage_QpSolve)
-    ->Args({static_cast<int>(QpBackend::kActiveSet), 0})
-    ->Args({static_cast<int>(QpBackend::kClp), 0})
-    ->Args({static_cast<int>(QpBackend::kActiveSet), 7})
-    ->Args({static_cast<int>(QpBackend::kClp), 7});
+    ->Args({static_cast<int>(QpBackend::kActiveSet), 0, 1})
+    ->Args({static_cast<int>(QpBackend::kClp), 0, 1})
+    ->Args({static_cast<int>(QpBackend::kActiveSet), 7, 1})
+    ->Args({static_cast<int>(QpBackend::kClp), 7, 1})
+    ->Args({static_cast<int>(QpBackend::kActiveSet), 0, 0})
+    ->Args({static_cast<int>(QpBackend::kActiveSet), 7, 0});
 
 void BM_Stage_Verification(benchmark::State& state) {
   const auto& in = stage_inputs();

@@ -605,6 +605,8 @@ void ActiveSetSolver::swap_workspaces(Structure::Workspaces& w) {
   con_inv_norm2_.swap(w.con_inv_norm2);
   row_ax_.swap(w.row_ax);
   hx_.swap(w.hx);
+  scan_lo_.swap(w.scan_lo);
+  scan_up_.swap(w.scan_up);
 }
 
 QpStatus ActiveSetSolver::run(const QpProblem& p, Structure* known, QpSolution& out) {
@@ -809,6 +811,15 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, Structure* known, QpSolution& 
   row_ax_.setZero(static_cast<Index>(row_start_.size()) - 1);
   dirty_lo_ = 0;
   dirty_hi_ = n;
+  const auto scan_rows = static_cast<Index>(scan_.size());
+  scan_lo_.resize(scan_rows);
+  scan_up_.resize(scan_rows);
+  for (Index k = 0; k < scan_rows; ++k) {
+    const ScanRow& e = scan_[static_cast<std::size_t>(k)];
+    // con_rhs_ of an upper side is -b (sign included); negating it back is exact.
+    scan_lo_(k) = e.c_lo >= 0 ? con_rhs_(e.c_lo) : -kInf;
+    scan_up_(k) = e.c_up >= 0 ? -con_rhs_(e.c_up) : kInf;
+  }
   for (;;) {
     const double xinf = x_.lpNorm<Eigen::Infinity>();
     Index p_id = -1;
@@ -837,7 +848,10 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, Structure* known, QpSolution& 
     const double* xv = x_.data();
     const double* rhs = con_rhs_.data();
     double* row_ax = row_ax_.data();
-    for (const ScanRow& e : scan_) {
+    const double* lo = scan_lo_.data();
+    const double* up = scan_up_.data();
+    for (Index r = 0; r < scan_rows; ++r) {
+      const ScanRow& e = scan_[static_cast<std::size_t>(r)];
       double ax = row_ax[e.row];
       if (e.last_col >= dirty_lo_ && e.first_col < dirty_hi_) {
         double sum = 0.0;
@@ -847,7 +861,11 @@ QpStatus ActiveSetSolver::run(const QpProblem& p, Structure* known, QpSolution& 
         ax = sum;
         row_ax[e.row] = sum;
       }
-      // Most sides are satisfied: consider() only for the others (NaN included).
+      // Most rows hold on both sides: one test for both (false for NaN), the per-side logic
+      // for the others.
+      if (ax >= lo[r] && ax <= up[r]) {
+        continue;
+      }
       if (e.c_lo >= 0) {
         const double s_lo = ax - rhs[e.c_lo];
         if (!(s_lo >= 0.0) && !consider(e.c_lo, s_lo)) {

@@ -105,7 +105,8 @@ private:
     /// Workspaces): sized for it once, so repeated solves of mixed sizes do not reallocate.
     struct Workspaces {
       Eigen::MatrixXd j, r;
-      Eigen::VectorXd z, work, d, step_r, u, x, con_rhs, con_norm1, con_inv_norm2, row_ax, hx;
+      Eigen::VectorXd z, work, d, step_r, u, x, con_rhs, con_norm1, con_inv_norm2, row_ax, hx,
+          scan_lo, scan_up;
     } workspaces;
   };
   /// Swaps the solver's Eigen workspaces with `w` (pointer swaps, no allocation).
@@ -179,6 +180,12 @@ private:
   Eigen::Index z_lo_ = 0;  ///< non-zero range of z_ after primal_direction()
   Eigen::Index z_hi_ = 0;
   Eigen::VectorXd row_ax_;     ///< a_r'x of every stored row at the last scan
+  /// Per scan row (scan_ order), the bounds on a'x of this problem: the lower side's b (-inf
+  /// without one) and the upper side's (+inf without one). Both sides hold exactly when
+  /// scan_lo_ <= a'x <= scan_up_ (a'x - b >= 0 has the sign of a'x - b), which the scan tests
+  /// before the per-side logic.
+  Eigen::VectorXd scan_lo_;
+  Eigen::VectorXd scan_up_;
   Eigen::Index dirty_lo_ = 0;  ///< variables changed since the last scan: [lo, hi)
   Eigen::Index dirty_hi_ = 0;
   Eigen::MatrixXd r_;  ///< R, upper triangle of the leading q x q block used
