@@ -94,6 +94,9 @@ struct SweepPoint {
   int x = 0;
   bench::Stats wall, cpu;
   double voxels = 0.0;
+  double qps_per_cycle = 0.0;    ///< QPs solved per cycle (tail removals and retries included)
+  double qp_solve_us = 0.0;      ///< mean per cycle of PlanResult::timing.qp_solve_us
+  double verification_us = 0.0;  ///< mean per cycle of timing.verification_us
 };
 
 /// Plans every input `reps` times with `planner`; per-cycle wall and CPU times.
@@ -101,6 +104,7 @@ SweepPoint sweep_point(Planner& planner, const std::vector<const PlanningInput*>
                        int reps) {
   std::vector<double> wall, cpu;
   double voxels = 0.0;
+  double qps = 0.0, qp_us = 0.0, verification_us = 0.0;
   // One result kept across cycles (Planner::plan(input, out)), as a planning loop would.
   PlanResult result;
   for (const PlanningInput* in : inputs) planner.plan(*in, result);  // warm-up
@@ -110,6 +114,9 @@ SweepPoint sweep_point(Planner& planner, const std::vector<const PlanningInput*>
       planner.plan(*in, result);
       cpu.push_back(thread_cpu_us() - c0);
       wall.push_back(result.timing.total_us);
+      qps += result.qps_solved;
+      qp_us += result.timing.qp_solve_us;
+      verification_us += result.timing.verification_us;
       if (r == 0) {
         for (const auto& layer : result.voxels.layers) voxels += static_cast<double>(layer.voxels.size());
       }
@@ -120,6 +127,12 @@ SweepPoint sweep_point(Planner& planner, const std::vector<const PlanningInput*>
   p.wall = bench::stats_of(wall);
   p.cpu = bench::stats_of(cpu);
   p.voxels = inputs.empty() ? 0.0 : voxels / static_cast<double>(inputs.size());
+  const double cycles = static_cast<double>(wall.size());
+  if (cycles > 0) {
+    p.qps_per_cycle = qps / cycles;
+    p.qp_solve_us = qp_us / cycles;
+    p.verification_us = verification_us / cycles;
+  }
   return p;
 }
 
@@ -276,7 +289,10 @@ int run_bench(const BenchOptions& o) {
              << ", \"cycle_median_us\": " << json_number(pts[i].wall.median)
              << ", \"cycle_p99_us\": " << json_number(pts[i].wall.p99)
              << ", \"cycle_cpu_median_us\": " << json_number(pts[i].cpu.median)
-             << ", \"voxels\": " << json_number(pts[i].voxels) << "}";
+             << ", \"voxels\": " << json_number(pts[i].voxels)
+             << ", \"qps_per_cycle\": " << json_number(pts[i].qps_per_cycle)
+             << ", \"qp_solve_us_mean\": " << json_number(pts[i].qp_solve_us)
+             << ", \"verification_us_mean\": " << json_number(pts[i].verification_us) << "}";
       }
       text << "]}";
     };
@@ -311,11 +327,13 @@ int run_bench(const BenchOptions& o) {
       text << "\n" << title << " (" << methods->front().name << ", " << backends.front().first
            << "): growth exponent of (t - t_first) " << json_number(growth(pts, false))
            << " wall, " << json_number(growth(pts, true)) << " cpu (1 = linear)\n";
-      std::snprintf(line, sizeof line, "%8s %8s %8s %9s %8s\n", x, "median", "p99", "cpu-med", "voxels");
+      std::snprintf(line, sizeof line, "%8s %8s %8s %9s %8s %6s %8s %8s\n", x, "median", "p99",
+                    "cpu-med", "voxels", "QPs", "qp-mean", "ver-mean");
       text << line;
       for (const SweepPoint& p : pts) {
-        std::snprintf(line, sizeof line, "%8d %8.0f %8.0f %9.0f %8.1f\n", p.x, p.wall.median,
-                      p.wall.p99, p.cpu.median, p.voxels);
+        std::snprintf(line, sizeof line, "%8d %8.0f %8.0f %9.0f %8.1f %6.2f %8.0f %8.0f\n", p.x,
+                      p.wall.median, p.wall.p99, p.cpu.median, p.voxels, p.qps_per_cycle,
+                      p.qp_solve_us, p.verification_us);
         text << line;
       }
     };
