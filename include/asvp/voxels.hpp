@@ -98,6 +98,17 @@ void free_ranges_into(const Interval& reach, std::vector<Occupancy>& occupancies
 [[nodiscard]] Interval current_lane_bounds(const Scene& scene, int layer, double lt, double ut,
                                            const PlannerParams& params);
 
+/// `corridor` (lateral centre positions [m]) stretched on each side to the positions the ego
+/// cannot avoid during [lt, ut] [s] under the jerk-limited lateral motion (forced_excursion at
+/// 40 % of the lateral limits, from the ego's initial lateral state). current_lane_bounds()
+/// applies it to the C voxels of layers >= 1; build_corridor() to the target-lane segments of a
+/// lane change after its switch (docs/pipeline.md). Ignores params.lateral_reachability (the
+/// callers test it).
+/// @pre 0 <= lt <= ut.
+[[nodiscard]] Interval stretch_to_forced_excursion(const Scene& scene, const Interval& corridor,
+                                                   double lt, double ut,
+                                                   const PlannerParams& params);
+
 /// Voxels of every lane and layer for the scene. `knots` are the layer boundaries.
 /// In the ego lane, agents behind the ego centre are left out (they follow the ego).
 [[nodiscard]] VoxelSet generate_voxels(const Scene& scene, const std::vector<double>& knots,

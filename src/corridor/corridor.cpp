@@ -1,4 +1,5 @@
 #include "asvp/corridor.hpp"
+#include "asvp/voxels.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -90,6 +91,21 @@ void open_crossing_early(Corridor& corridor, const VoxelSet& voxels, const Voxel
   }
 }
 
+// Our addition (docs/pipeline.md): the target-lane segments after the revised pair k, k + 1
+// get the target corridor stretched, like a C voxel, to where the ego cannot avoid being
+// (stretch_to_forced_excursion). Without it the ego had to be inside the target corridor from
+// segment k + 2 on, which the jerk-limited crossing reaches only about 3 s after it starts:
+// with finer time layers (12 layers over 5 s, k + 2 beginning a few tenths of a second after
+// the switch) every full-length lane-change d QP was infeasible and lane changes succeeded
+// only after tail removal, or not at all (docs/performance.md, session 8).
+void stretch_after_switch(Corridor& corridor, const Scene& scene, const PlannerParams& params) {
+  for (std::size_t j = static_cast<std::size_t>(corridor.switch_layer) + 2;
+       j < corridor.segments.size(); ++j) {
+    CorridorSegment& seg = corridor.segments[j];
+    seg.d = stretch_to_forced_excursion(scene, seg.d, seg.lt, seg.ut, params);
+  }
+}
+
 }  // namespace
 
 Corridor build_corridor(const VoxelSet& voxels, const VoxelSequence& sequence, const Scene& scene,
@@ -120,7 +136,10 @@ void build_corridor_into(const VoxelSet& voxels, const VoxelSequence& sequence, 
   if (sequence.switch_layer >= 0 &&
       sequence.switch_layer + 1 < static_cast<int>(sequence.voxels.size())) {
     revise_switch(corridor, voxels, sequence);
-    if (params.lateral_reachability) open_crossing_early(corridor, voxels, sequence);
+    if (params.lateral_reachability) {
+      open_crossing_early(corridor, voxels, sequence);
+      stretch_after_switch(corridor, scene, params);
+    }
   }
 
   const double v0 = scene.ego.s_dot;

@@ -138,9 +138,16 @@ Interval current_lane_bounds(const Scene& scene, int layer, double lt, double ut
   // corridor where the reach meets it at lt and ut, else the whole reachable band) takes the
   // reach without the jerk ramp: the corridor then counts as reachable where no trajectory of
   // the QP gets into it, and the d QP is infeasible during every lane change that moves fast.
+  return stretch_to_forced_excursion(scene, corridor, lt, ut, params);
+}
+
+Interval stretch_to_forced_excursion(const Scene& scene, const Interval& corridor, double lt,
+                                     double ut, const PlannerParams& params) {
   // The push is taken at kLaneCorridorEffort of the limits: the quintic's control-point bounds
   // cannot follow the bang-bang jerk of the extreme motion, and a return into the corridor
   // need not be hurried (see the constant).
+  const FrenetState& e = scene.ego;
+  const double d0 = e.d;
   const double a = kLaneCorridorEffort * params.a_d_max;
   const double j = kLaneCorridorEffort * params.j_d_max;
   const double up = forced_excursion(e.d_dot, e.d_ddot, lt, ut, a, j, params.v_d_max);

@@ -68,13 +68,17 @@ TEST(Corridor, CrossingOpensEarlyWhereTheTargetLaneIsFreeAlongside) {
   const Corridor corridor = build_corridor(c.set, c.sequence, two_lane_scene(), params);
   ASSERT_EQ(corridor.segments.size(), 5u);
   // Layer 0 keeps its band; layers 1 .. 3 span both lanes (1 by the early window, 2 and 3 by
-  // the switch revision); layer 4 is the target corridor.
+  // the switch revision); layer 4 [2.2, 3.0] is the target corridor stretched down to where the
+  // ego at rest in d = 0 cannot avoid being: the motion pushing up hardest at 40 % of the
+  // limits (jerk 0.8 to a = 0.8 at t = 1, v = 0.4; held until the ease-off towards v = 2 at
+  // t = 2.5) is at 0.8 / 6 + 0.4 * 1.2 + 0.4 * 1.2^2 at t = 2.2 (hand-integrated).
   EXPECT_NEAR(corridor.segments[0].d.hi, 0.1, 1e-12);
   for (int i = 1; i <= 3; ++i) {
     EXPECT_NEAR(corridor.segments[i].d.lo, -1.05, 1e-12) << "layer " << i;
     EXPECT_NEAR(corridor.segments[i].d.hi, 5.05, 1e-12) << "layer " << i;
   }
-  EXPECT_NEAR(corridor.segments[4].d.lo, 2.95, 1e-12);
+  EXPECT_NEAR(corridor.segments[4].d.lo, 0.8 / 6.0 + 0.48 + 0.576, 1e-6);
+  EXPECT_NEAR(corridor.segments[4].d.hi, 5.05, 1e-12);
   // The window does not touch s.
   EXPECT_EQ(corridor.segments[1].s.lo, c.set.layers[1].voxels[0].s.lo);
   EXPECT_EQ(corridor.segments[1].s.hi, c.set.layers[1].voxels[0].s.hi);
@@ -93,6 +97,25 @@ TEST(Corridor, CrossingWindowStopsWhereTheTargetLaneIsOccupiedAlongside) {
   const Case none = lane_change_case(free);
   EXPECT_NEAR(build_corridor(none.set, none.sequence, two_lane_scene(), PlannerParams{}).segments[1].d.hi,
               1.05, 1e-12);
+}
+
+TEST(Corridor, TargetSegmentsAfterTheSwitchAreOnlyStretchedAsFarAsTheEgoIsForced) {
+  // The same case with the ego already 2.5 m left of its lane centre, moving left at 1 m/s:
+  // the motion pushing up hardest is above the target corridor's lower edge by layer 4, so
+  // layer 4 keeps the target corridor; with the ego far right and moving away the stretch is
+  // larger than at rest.
+  const std::vector<Interval> wide(5, Interval{-100.0, 200.0});
+  const Case c = lane_change_case(wide);
+  const PlannerParams params;
+  Scene near = two_lane_scene();
+  near.ego.d = 2.5;
+  near.ego.d_dot = 1.0;
+  EXPECT_NEAR(build_corridor(c.set, c.sequence, near, params).segments[4].d.lo, 2.95, 1e-12);
+  Scene away = two_lane_scene();
+  away.ego.d = -1.0;
+  away.ego.d_dot = -0.5;
+  const double at_rest = 0.8 / 6.0 + 0.48 + 0.576;
+  EXPECT_LT(build_corridor(c.set, c.sequence, away, params).segments[4].d.lo, -1.0 + at_rest - 0.1);
 }
 
 TEST(Corridor, NoCrossingWindowWithoutLateralReachability) {

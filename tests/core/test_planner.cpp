@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <limits>
 #include <set>
+#include <tuple>
 
 #include "asvp/planner.hpp"
 #include "asvp/verification.hpp"
@@ -57,6 +58,44 @@ TEST(Planner, SlowLeaderWithFreeLeftLaneChangesLeft) {
   EXPECT_EQ(r.target_lane, 2);
   const TrajectoryPoint end = r.trajectory.at(r.trajectory.duration());
   EXPECT_GT(end.d, 2.0);  // ends in the left lane's corridor (centre at 3.5)
+}
+
+TEST(Planner, LaneChangeKeepsItsFullHorizonWithFineTimeLayers) {
+  // 12 layers over 5 s (the first 0.2 s long, as the layer sweep of asvp bench): the target
+  // corridor used to begin two layers after the switch, a few tenths of a second later, which
+  // the jerk-limited crossing cannot meet; the change then succeeded only after tail removal
+  // (12 -> 7 layers) or not at all (docs/performance.md, session 8).
+  // The closed loop's geometry: 4 m lanes, a 5 x 2 m ego (with 3.5 m lanes the crossing is
+  // short enough to make it either way).
+  PlannerParams params;
+  params.time_knots.clear();
+  for (int i = 0; i <= 12; ++i) params.time_knots.push_back(5.0 * std::pow(i / 12.0, 1.3));
+  params.ego_width = 2.0;
+  params.ego_length = 5.0;
+  constexpr double kWidth = 4.0;
+  PlanningInput in;
+  in.road = Road::straight(3, kWidth);
+  in.ego.cartesian = {0.0, kWidth, 0.0, 15.0, 0.0, 0.0};
+  for (const auto& [id, lane, s] : {std::tuple{1, 1, 30.0}, std::tuple{2, 0, 5.0}}) {
+    Agent a;  // a slow leader, and the right lane blocked near the ego
+    a.id = id;
+    a.x = s;
+    a.y = kWidth * lane;
+    a.speed = 8.0;
+    a.length = 5.0;
+    a.width = 2.0;
+    a.lane = lane;
+    in.agents.push_back(a);
+  }
+  Planner planner(params);
+  const PlanResult r = planner.plan(in);
+  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+  EXPECT_EQ(r.behavior, Behavior::kLeft);
+  const Candidate& left = r.candidates[static_cast<int>(Behavior::kLeft)];
+  ASSERT_EQ(left.failure, CandidateFailure::kNone) << left.reason;
+  EXPECT_EQ(left.layers_used, 12);
+  EXPECT_EQ(left.tail_removals, 0);
+  EXPECT_GT(r.trajectory.at(r.trajectory.duration()).d, 3.0);  // left lane centre at 4
 }
 
 TEST(Planner, LeftmostLaneNeverChangesLeft) {
