@@ -160,6 +160,15 @@ struct PlannerParams {
   /// Cost counted for every layer a sequence lacks against the full horizon when behaviours
   /// are compared (a missing layer counts as fully blocked) [-].
   double missing_layer_cost = 1.0;
+  /// Option, off by default (= the paper: least selection cost, ties in the order keep, left,
+  /// right; docs/pipeline.md, section 6): among succeeded behaviours of equal selection cost,
+  /// take the one whose plan is further along s at the end of their common duration, by more
+  /// than 1 m. The edge cost is 0 wherever the reach is unobstructed, so ties are frequent (a
+  /// quarter of the closed loop's cycles below 18.5 m/s) and the fixed order keeps the ego
+  /// behind slower traffic that a free neighbour lane would pass. On: +0.11 m/s mean speed in
+  /// the paper's closed loop, +0.47 with rear vehicles hidden, but 62 % more aborted lane
+  /// changes and driven speeds up to 0.012 m/s above v_max (docs/results.md, session 8).
+  bool tie_break_by_progress = false;
   /// Which lane-change sequence the search returns. true: among the paths that end in the
   /// target lane at the deepest reachable layer, those with the earliest switch layer, of
   /// them the least-cost one. false = the paper: the least-cost path over every switch layer.

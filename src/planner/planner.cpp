@@ -31,6 +31,18 @@ double micros_since(Clock::time_point start) {
 
 bool finite(double v) { return std::isfinite(v); }
 
+// PlannerParams::tie_break_by_progress: the lead in s at the end of the two plans' common
+// duration that decides a tie of selection costs [m]. Below it the order keep, left, right
+// stands, so that rounding or a few decimetres of progress do not flip the behaviour.
+constexpr double kTieProgressMargin = 1.0;
+
+// `a` gets further along s than `b` by more than kTieProgressMargin within their common
+// duration.
+bool further_along(const Trajectory& a, const Trajectory& b) {
+  const double t = std::min(a.duration(), b.duration());
+  return a.at(t).s > b.at(t).s + kTieProgressMargin;
+}
+
 // Magnitudes beyond which an input is taken as corrupt rather than planned: far past anything
 // a road vehicle does, and small enough that squares and products stay exact to the centimetre.
 constexpr double kMaxPosition = kMaxRoadCoordinate;  // [m]
@@ -849,7 +861,13 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
       for (int b = 0; b < 3; ++b) {
         const Candidate& cand = result.candidates[b];
         if (cand.failure != CandidateFailure::kNone) continue;
-        if (chosen < 0 || cand.selection_cost < result.candidates[chosen].selection_cost) chosen = b;
+        if (chosen < 0 || cand.selection_cost < result.candidates[chosen].selection_cost) {
+          chosen = b;
+        } else if (params.tie_break_by_progress &&
+                   cand.selection_cost == result.candidates[chosen].selection_cost &&
+                   further_along(cand.trajectory, result.candidates[chosen].trajectory)) {
+          chosen = b;
+        }
       }
     }
     // "<behaviour>: <failure> (<reason>); ...", into a kept string.

@@ -2,6 +2,7 @@
 // determinism, and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -96,6 +97,45 @@ TEST(Planner, LaneChangeKeepsItsFullHorizonWithFineTimeLayers) {
   EXPECT_EQ(left.layers_used, 12);
   EXPECT_EQ(left.tail_removals, 0);
   EXPECT_GT(r.trajectory.at(r.trajectory.duration()).d, 3.0);  // left lane centre at 4
+}
+
+// A leader 60 m ahead at 10 m/s, beyond every layer's reach at 15 m/s, the left lane free: keep
+// and left cost the same (every edge unobstructed), but the keep plan follows the leader's
+// speed and the left plan does not. The paper's order takes keep; the progress tie-break takes
+// the plan that gets further, unless it leads by no more than 1 m (the car 100 m ahead at
+// 14 m/s).
+TEST(Planner, EqualCostsGoToThePlanThatGetsFurther) {
+  auto scene = [](double gap, double leader_speed) {
+    PlanningInput in = straight_input(3, 1, 15.0);
+    add_agent(in, 1, 1, gap, leader_speed);
+    add_agent(in, 2, 0, 3.0, 15.0);  // right lane occupied beside the ego
+    return in;
+  };
+  const PlannerParams paper;  // tie_break_by_progress = false
+  PlannerParams ours;
+  ours.tie_break_by_progress = true;
+  const PlanResult by_order = Planner(paper).plan(scene(60.0, 10.0));
+  const PlanResult by_progress = Planner(ours).plan(scene(60.0, 10.0));
+  ASSERT_EQ(by_progress.status, Status::kSuccess) << by_progress.message;
+  const Candidate& keep = by_progress.candidates[static_cast<int>(Behavior::kKeep)];
+  const Candidate& left = by_progress.candidates[static_cast<int>(Behavior::kLeft)];
+  ASSERT_EQ(keep.failure, CandidateFailure::kNone);
+  ASSERT_EQ(left.failure, CandidateFailure::kNone);
+  ASSERT_EQ(keep.selection_cost, left.selection_cost);  // the tie this test is about
+  const double t = std::min(keep.trajectory.duration(), left.trajectory.duration());
+  EXPECT_GT(left.trajectory.at(t).s, keep.trajectory.at(t).s + 10.0);
+  EXPECT_EQ(by_order.behavior, Behavior::kKeep);
+  EXPECT_EQ(by_progress.behavior, Behavior::kLeft);
+  // A lead within the margin keeps the order.
+  const PlanResult close = Planner(ours).plan(scene(100.0, 14.0));
+  const Candidate& k2 = close.candidates[static_cast<int>(Behavior::kKeep)];
+  const Candidate& l2 = close.candidates[static_cast<int>(Behavior::kLeft)];
+  ASSERT_EQ(k2.failure, CandidateFailure::kNone);
+  ASSERT_EQ(l2.failure, CandidateFailure::kNone);
+  ASSERT_EQ(k2.selection_cost, l2.selection_cost);
+  const double t2 = std::min(k2.trajectory.duration(), l2.trajectory.duration());
+  EXPECT_LE(l2.trajectory.at(t2).s, k2.trajectory.at(t2).s + 1.0);
+  EXPECT_EQ(close.behavior, Behavior::kKeep);
 }
 
 TEST(Planner, LeftmostLaneNeverChangesLeft) {
