@@ -5,6 +5,7 @@
 #include "asvp/eval/open_loop.hpp"
 
 #include <algorithm>
+#include <deque>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -24,6 +25,8 @@ namespace asvp::eval {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Window over which side contacts are attributed by who closed the lateral gap [s].
+constexpr double kApproachWindow = 2.0;
 
 bool is_multiple(double value, double unit) {
   const double q = value / unit;
@@ -160,9 +163,17 @@ double lateral_rate(const detail::RoadFrames& frames, const Pose& p) {
   return p.speed * std::sin(p.heading - frames.ref(lane).at(fp->s).heading);
 }
 
+// Side of `p` in the ego lane's frame at the contact [m].
+std::optional<double> lateral_in(const ReferenceLine& ref, double x, double y) {
+  const auto f = ref.project({x, y});
+  if (!f) return std::nullopt;
+  return f->d;
+}
+
 CaseCollision explain_collision(const detail::RoadFrames& frames, const data::RecordedScene& scene,
                                 const data::RecordedVehicle& other, double step, double t, const Pose& ego,
-                                const Pose& o, bool given, double smoothing_s) {
+                                const Pose& o, bool given, double smoothing_s, const Pose& ego_before,
+                                double t_before) {
   CaseCollision c;
   c.time = t;
   c.other = other.id;
@@ -177,6 +188,17 @@ CaseCollision explain_collision(const detail::RoadFrames& frames, const data::Re
     if (fe && fo) {
       c.ds = fo->s - fe->s;
       c.dd = fo->d - fe->d;
+      // Who closed the lateral gap over the window before the contact.
+      const double step_before = step - (t - t_before) / scene.dt;
+      const auto ob = detail::pose_at(other, step_before);
+      const auto de = lateral_in(ref, ego_before.x, ego_before.y);
+      const auto dob = ob ? lateral_in(ref, ob->x, ob->y) : std::nullopt;
+      if (t > t_before && de && dob) {
+        const double towards = c.dd >= 0.0 ? 1.0 : -1.0;  // + = towards the other
+        c.ego_approach = (fe->d - *de) * towards;
+        c.other_approach = -(fo->d - *dob) * towards;
+        c.approach_window = t - t_before;
+      }
     }
   }
   c.ego_lateral_speed = lateral_rate(frames, ego);
@@ -209,10 +231,13 @@ CaseCollision explain_collision(const detail::RoadFrames& frames, const data::Re
     std::snprintf(buf, sizeof buf, "ego (%.1f m/s) ran into vehicle %d (%.1f m/s) ahead%s%s", ego.speed, other.id, o.speed,
                   cut_in ? " that was cutting into the ego's lane" : "", given ? "" : " (not given to the planner)");
   } else {
-    const bool ego_moves = std::fabs(c.ego_lateral_speed) > std::fabs(c.other_lateral_speed);
-    c.blame = ego_moves ? "planner" : "replay";
-    std::snprintf(buf, sizeof buf, "side contact with vehicle %d: lateral speeds ego %.2f m/s, other %.2f m/s%s", other.id,
-                  c.ego_lateral_speed, c.other_lateral_speed, given ? "" : " (not given to the planner)");
+    c.blame = detail::side_contact_blame(c.ego_approach, c.other_approach, c.ego_lateral_speed,
+                                         c.other_lateral_speed);
+    std::snprintf(buf, sizeof buf,
+                  "side contact with vehicle %d: lateral speeds ego %.2f m/s, other %.2f m/s; lateral gap "
+                  "closed over the last %.1f s: ego %.2f m, other %.2f m%s",
+                  other.id, c.ego_lateral_speed, c.other_lateral_speed, c.approach_window, c.ego_approach,
+                  c.other_approach, given ? "" : " (not given to the planner)");
   }
   c.explanation = buf;
   return c;
@@ -410,12 +435,16 @@ CaseResult run_case(const ReplayScene& rscene, const ReplayCase& replay, const s
     std::vector<double> h_speeds, h_rts, h_accels;
     std::set<int> seen;
     std::set<int> human_overlaps;
+    std::deque<std::pair<double, Pose>> recent;
     int prev_lane = -1;
     std::vector<int> given_last;
 
     const auto sample = [&](double t, const CartesianState& e, bool metrics, int sample_index) -> bool {
       // --- planner ego
       const Pose ego{e.x, e.y, e.heading, e.speed, params.ego_length, params.ego_width};
+      // The ego's poses over the last kApproachWindow (side-contact attribution).
+      recent.emplace_back(t, ego);
+      while (t - recent.front().first > kApproachWindow + 1e-9) recent.pop_front();
       const Traffic traffic = traffic_at(scene, ego_index, step_of(t));
       TrackSample ts{t, e.x, e.y, e.heading, e.speed, e.accel, frames.lane_of({e.x, e.y}), kInf, -1};
       const FrontInfo f = front_with(frames, ego, traffic.poses, brake);
@@ -446,9 +475,11 @@ CaseResult run_case(const ReplayScene& rscene, const ReplayCase& replay, const s
         const int id = traffic.ids[i];
         const bool given = std::find(given_last.begin(), given_last.end(), id) != given_last.end();
         R.collided = true;
+        const auto& [t_before, ego_before] = recent.front();
         R.collision = explain_collision(frames, scene,
                                         scene.vehicles[static_cast<std::size_t>(traffic.vehicle_index[i])],
-                                        step_of(t), t, ego, traffic.poses[i], given, config.lane_smoothing);
+                                        step_of(t), t, ego, traffic.poses[i], given, config.lane_smoothing,
+                                        ego_before, t_before);
         return false;
       }
       return true;

@@ -2,6 +2,7 @@
 // Internal helpers of the open-loop replay: lane frames of a road (cached reference lines) and
 // recorded vehicles interpolated in time. Not installed; used by open_loop*.cpp.
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -48,5 +49,22 @@ struct RecordedPose {
 
 /// True when the vehicle is recorded at every step of [first, last].
 [[nodiscard]] bool recorded_throughout(const data::RecordedVehicle& v, int first, int last);
+
+/// Lateral closing below which two approaches count as equal in side_contact_blame() [m].
+inline constexpr double kSideApproachMargin = 0.05;
+
+/// Attribution of a side contact: "planner" or "replay". `ego_approach` / `other_approach`:
+/// how far each closed the lateral gap over the window before the contact, in the ego lane's
+/// frame [m] (negative = moved away). Whoever closed more, by more than kSideApproachMargin, is
+/// blamed; otherwise the lateral speeds at contact decide (the ego's larger: "planner"). The
+/// lateral speeds alone missed a lateral stop that carried the ego 0.42 m into a car passing
+/// from behind, both lateral speeds 0 at contact (US-101 11_1:v136 in session 7).
+[[nodiscard]] inline const char* side_contact_blame(double ego_approach, double other_approach,
+                                                    double ego_lateral_speed,
+                                                    double other_lateral_speed) {
+  if (ego_approach > other_approach + kSideApproachMargin) return "planner";
+  if (other_approach > ego_approach + kSideApproachMargin) return "replay";
+  return std::abs(ego_lateral_speed) > std::abs(other_lateral_speed) ? "planner" : "replay";
+}
 
 }  // namespace asvp::eval::detail

@@ -439,6 +439,9 @@ std::string case_json(const CaseResult& r, const ReplayScene& scene, const OpenL
       cj["other_speed"] = c.other_speed;
       cj["ego_lateral_speed"] = c.ego_lateral_speed;
       cj["other_lateral_speed"] = c.other_lateral_speed;
+      cj["ego_approach"] = c.ego_approach;
+      cj["other_approach"] = c.other_approach;
+      cj["approach_window"] = c.approach_window;
       cj["other_given_to_planner"] = c.other_given;
       cj["other_changing_lane"] = c.other_changing_lane;
       cj["blame"] = c.blame;

@@ -15,6 +15,7 @@
 #include "asvp/data/commonroad.hpp"
 #include "asvp/eval/open_loop.hpp"
 #include "asvp/eval/report.hpp"
+#include "eval/open_loop_geometry.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -472,6 +473,27 @@ TEST(OpenLoopCaseFile, EveryCycleHasItsCandidatesConsistentWithItsVoxels) {
     EXPECT_EQ(j2["cycles"][k]["agents"], j["cycles"][k]["agents"]);
   }
   EXPECT_LT(small.size(), text.size());
+}
+
+}  // namespace
+
+namespace {
+
+// Side-contact attribution: who closed the lateral gap before the contact, else the lateral
+// speeds at contact (eval::detail::side_contact_blame).
+TEST(OpenLoopAttribution, SideContactGoesToWhoeverClosedTheLateralGap) {
+  using asvp::eval::detail::side_contact_blame;
+  // US-101 11_1:v136 (session 7): the ego's lateral stop carried it 0.42 m towards a car that
+  // moved 0.1 m away; both lateral speeds 0 at contact.
+  EXPECT_STREQ(side_contact_blame(0.42, -0.10, 0.0, 0.0), "planner");
+  // US-101 22_1:v699: the recorded car came 1.2 m across, the ego held its line.
+  EXPECT_STREQ(side_contact_blame(0.0, 1.2, 0.0, -0.79), "replay");
+  // Closing within the margin of each other: the lateral speeds at contact decide.
+  EXPECT_STREQ(side_contact_blame(0.10, 0.08, 0.30, 0.10), "planner");
+  EXPECT_STREQ(side_contact_blame(0.10, 0.08, 0.10, -0.30), "replay");
+  // The margin itself: 0.05 m more is not enough.
+  EXPECT_STREQ(side_contact_blame(0.15, 0.10, 0.0, 0.2), "replay");
+  EXPECT_STREQ(side_contact_blame(0.16, 0.10, 0.0, 0.2), "planner");
 }
 
 }  // namespace

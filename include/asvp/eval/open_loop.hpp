@@ -207,12 +207,17 @@ struct CaseCollision {
   double ego_speed = 0.0, other_speed = 0.0; ///< [m/s]
   double other_lateral_speed = 0.0; ///< d-rate of the other [m/s] (a cut-in shows here).
   double ego_lateral_speed = 0.0;   ///< d-rate of the ego [m/s].
+  /// How far the ego / the other closed the lateral gap over the approach window before the
+  /// contact, in the ego lane's frame [m] (negative = moved away; 0 when not known).
+  double ego_approach = 0.0, other_approach = 0.0;
+  double approach_window = 0.0;     ///< That window [s] (up to 2 s; shorter near the start).
   bool other_given = false;  ///< The other was among the planner's agents at the last cycle.
   bool other_changing_lane = false; ///< The other's recorded lane differs 1 s before / after.
   bool at_start = false;     ///< Overlap already at t = 0 (a data artefact).
   /// Heuristic attribution (docs/open-loop.md): "replay" = a recorded vehicle that cannot react
   /// ran into the ego (from behind, or cutting in laterally); "planner" = the ego ran into a
-  /// vehicle ahead or moved laterally into it; "data" = overlap at the start.
+  /// vehicle ahead or closed the lateral gap (side contacts: who closed more of it over the
+  /// approach window, else the lateral speeds at contact); "data" = overlap at the start.
   std::string blame;
   std::string explanation;   ///< One line for humans.
 };
