@@ -163,7 +163,7 @@ double lateral_rate(const detail::RoadFrames& frames, const Pose& p) {
   return p.speed * std::sin(p.heading - frames.ref(lane).at(fp->s).heading);
 }
 
-// Side of `p` in the ego lane's frame at the contact [m].
+// Lateral offset d of the point (x, y) from `ref` [m], nullopt when it does not project.
 std::optional<double> lateral_in(const ReferenceLine& ref, double x, double y) {
   const auto f = ref.project({x, y});
   if (!f) return std::nullopt;

@@ -9,20 +9,24 @@ namespace asvp::test {
 
 inline constexpr double kLaneWidth = 3.5;
 
-// A straight road of `lanes` lanes; the ego in `ego_lane` at x = 0 with the given speed.
-inline PlanningInput straight_input(int lanes, int ego_lane, double speed, double accel = 0.0) {
+// A straight road of `lanes` lanes of `lane_width`; the ego in `ego_lane` at x = 0 with the
+// given speed.
+inline PlanningInput straight_input(int lanes, int ego_lane, double speed, double accel = 0.0,
+                                    double lane_width = kLaneWidth) {
   PlanningInput in;
-  in.road = Road::straight(lanes, kLaneWidth);
-  in.ego.cartesian = {0.0, kLaneWidth * ego_lane, 0.0, speed, accel, 0.0};
+  in.road = Road::straight(lanes, lane_width);
+  in.ego.cartesian = {0.0, lane_width * ego_lane, 0.0, speed, accel, 0.0};
   return in;
 }
 
+// `lane_width` must be the road's (straight_input's).
 inline void add_agent(PlanningInput& in, int id, int lane, double s, double speed,
-                      double length = 5.0, double width = 2.0, double d = 0.0) {
+                      double length = 5.0, double width = 2.0, double d = 0.0,
+                      double lane_width = kLaneWidth) {
   Agent a;
   a.id = id;
   a.x = s;
-  a.y = kLaneWidth * lane + d;
+  a.y = lane_width * lane + d;
   a.speed = speed;
   a.length = length;
   a.width = width;

@@ -8,7 +8,6 @@
 #include <cstdlib>
 #include <limits>
 #include <set>
-#include <tuple>
 
 #include "asvp/planner.hpp"
 #include "asvp/verification.hpp"
@@ -74,20 +73,9 @@ TEST(Planner, LaneChangeKeepsItsFullHorizonWithFineTimeLayers) {
   params.ego_width = 2.0;
   params.ego_length = 5.0;
   constexpr double kWidth = 4.0;
-  PlanningInput in;
-  in.road = Road::straight(3, kWidth);
-  in.ego.cartesian = {0.0, kWidth, 0.0, 15.0, 0.0, 0.0};
-  for (const auto& [id, lane, s] : {std::tuple{1, 1, 30.0}, std::tuple{2, 0, 5.0}}) {
-    Agent a;  // a slow leader, and the right lane blocked near the ego
-    a.id = id;
-    a.x = s;
-    a.y = kWidth * lane;
-    a.speed = 8.0;
-    a.length = 5.0;
-    a.width = 2.0;
-    a.lane = lane;
-    in.agents.push_back(a);
-  }
+  PlanningInput in = straight_input(3, 1, 15.0, 0.0, kWidth);
+  add_agent(in, 1, 1, 30.0, 8.0, 5.0, 2.0, 0.0, kWidth);
+  add_agent(in, 2, 0, 5.0, 8.0, 5.0, 2.0, 0.0, kWidth);  // right lane blocked near the ego
   Planner planner(params);
   const PlanResult r = planner.plan(in);
   ASSERT_EQ(r.status, Status::kSuccess) << r.message;
