@@ -104,6 +104,7 @@ inline PlannerParams decode_params(ByteReader& r) {
       {&PlannerParams::ego_width, 0.5, 4.0},      {&PlannerParams::wheelbase, 1.0, 8.0},
       {&PlannerParams::lane_overlap_min, 0.0, 1.5},
       {&PlannerParams::verification_dt, 0.01, 0.5},
+      {&PlannerParams::progress_cost_margin, 0.0, 2.0},
   };
   const int changes = r.integer(1, 6);
   for (int k = 0; k < changes; ++k) {

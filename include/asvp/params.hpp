@@ -169,6 +169,11 @@ struct PlannerParams {
   /// the paper's closed loop, +0.47 with rear vehicles hidden, but 62 % more aborted lane
   /// changes and driven speeds up to 0.012 m/s above v_max (docs/results.md, session 8).
   bool tie_break_by_progress = false;
+  /// With tie_break_by_progress: a behaviour whose selection cost exceeds the least by at most
+  /// this also counts as tied (0 = exact ties only; a large value = the furthest plan wins
+  /// whatever its cost, the speed ceiling of selection measured in docs/results.md) [-].
+  /// Not used with tie_break_by_progress off.
+  double progress_cost_margin = 0.0;
   /// Which lane-change sequence the search returns. true: among the paths that end in the
   /// target lane at the deepest reachable layer, those with the earliest switch layer, of
   /// them the least-cost one. false = the paper: the least-cost path over every switch layer.

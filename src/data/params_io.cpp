@@ -102,6 +102,7 @@ const std::vector<Field>& fields() {
       {"lane_change_penalty", &PlannerParams::lane_change_penalty},
       {"missing_layer_cost", &PlannerParams::missing_layer_cost},
       {"tie_break_by_progress", &PlannerParams::tie_break_by_progress},
+      {"progress_cost_margin", &PlannerParams::progress_cost_margin},
       {"earliest_lane_change_switch", &PlannerParams::earliest_lane_change_switch},
       {"lateral_reachability", &PlannerParams::lateral_reachability},
       {"tail_removal", &PlannerParams::tail_removal},

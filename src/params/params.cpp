@@ -76,6 +76,7 @@ std::optional<ParamError> PlannerParams::validate() const {
       {"lane_change_cost_cutoff", lane_change_cost_cutoff, false},
       {"lane_change_penalty", lane_change_penalty, false},
       {"missing_layer_cost", missing_layer_cost, false},
+      {"progress_cost_margin", progress_cost_margin, false},
       {"agent_range", agent_range, true},
       {"ego_length", ego_length, true},
       {"ego_width", ego_width, true},

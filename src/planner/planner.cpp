@@ -861,12 +861,17 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
       for (int b = 0; b < 3; ++b) {
         const Candidate& cand = result.candidates[b];
         if (cand.failure != CandidateFailure::kNone) continue;
-        if (chosen < 0 || cand.selection_cost < result.candidates[chosen].selection_cost) {
-          chosen = b;
-        } else if (params.tie_break_by_progress &&
-                   cand.selection_cost == result.candidates[chosen].selection_cost &&
-                   further_along(cand.trajectory, result.candidates[chosen].trajectory)) {
-          chosen = b;
+        if (chosen < 0 || cand.selection_cost < result.candidates[chosen].selection_cost) chosen = b;
+      }
+      // tie_break_by_progress: within progress_cost_margin of the least cost, the plan that gets
+      // further wins, in the order keep, left, right (margin 0 = exact ties: the least-cost
+      // behaviour is the first of its cost, so only later ones can take over).
+      if (params.tie_break_by_progress && chosen >= 0) {
+        const double limit = result.candidates[chosen].selection_cost + params.progress_cost_margin;
+        for (int b = 0; b < 3; ++b) {
+          const Candidate& cand = result.candidates[b];
+          if (b == chosen || cand.failure != CandidateFailure::kNone || !(cand.selection_cost <= limit)) continue;
+          if (further_along(cand.trajectory, result.candidates[chosen].trajectory)) chosen = b;
         }
       }
     }

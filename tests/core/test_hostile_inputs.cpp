@@ -526,6 +526,7 @@ const NumberField kNumberFields[] = {
     {"lane_change_cost_cutoff", &PlannerParams::lane_change_cost_cutoff, false},
     {"lane_change_penalty", &PlannerParams::lane_change_penalty, false},
     {"missing_layer_cost", &PlannerParams::missing_layer_cost, false},
+    {"progress_cost_margin", &PlannerParams::progress_cost_margin, false},
     {"agent_range", &PlannerParams::agent_range, true},
     {"ego_length", &PlannerParams::ego_length, true},
     {"ego_width", &PlannerParams::ego_width, true},

@@ -126,6 +126,38 @@ TEST(Planner, EqualCostsGoToThePlanThatGetsFurther) {
   EXPECT_EQ(close.behavior, Behavior::kKeep);
 }
 
+// The closed loop's common case (docs/results.md, session 9): behind a slower leader, the left
+// lane is free ahead but a car behind in it takes away braking room, so changing left costs
+// more than keeping. progress_cost_margin decides: below the difference keep stays, above it
+// the plan that gets further (left) wins; with the tie-break off the margin does nothing.
+TEST(Planner, ProgressCostMarginLetsAFurtherPlanWinWithinTheMargin) {
+  PlanningInput in = straight_input(3, 1, 15.0);
+  add_agent(in, 1, 1, 35.0, 11.0);   // slower leader
+  add_agent(in, 2, 2, -14.0, 14.0);  // left lane, behind the ego
+  add_agent(in, 3, 0, 3.0, 15.0);    // right lane occupied beside the ego
+  PlannerParams params;
+  params.tie_break_by_progress = true;
+  const PlanResult exact = Planner(params).plan(in);
+  ASSERT_EQ(exact.status, Status::kSuccess) << exact.message;
+  const Candidate& keep = exact.candidates[static_cast<int>(Behavior::kKeep)];
+  const Candidate& left = exact.candidates[static_cast<int>(Behavior::kLeft)];
+  ASSERT_EQ(keep.failure, CandidateFailure::kNone) << keep.reason;
+  ASSERT_EQ(left.failure, CandidateFailure::kNone) << left.reason;
+  const double extra = left.selection_cost - keep.selection_cost;
+  ASSERT_GT(extra, 0.0);  // the case this test is about
+  const double t = std::min(keep.trajectory.duration(), left.trajectory.duration());
+  ASSERT_GT(left.trajectory.at(t).s, keep.trajectory.at(t).s + 1.0);
+  EXPECT_EQ(exact.behavior, Behavior::kKeep);
+  params.progress_cost_margin = 0.5 * extra;
+  EXPECT_EQ(Planner(params).plan(in).behavior, Behavior::kKeep);
+  params.progress_cost_margin = 2.0 * extra;
+  const PlanResult within = Planner(params).plan(in);
+  EXPECT_EQ(within.behavior, Behavior::kLeft);
+  EXPECT_EQ(within.candidates[static_cast<int>(Behavior::kLeft)].selection_cost, left.selection_cost);
+  params.tie_break_by_progress = false;
+  EXPECT_EQ(Planner(params).plan(in).behavior, Behavior::kKeep);
+}
+
 TEST(Planner, LeftmostLaneNeverChangesLeft) {
   PlanningInput in = straight_input(3, 2, 15.0);
   add_agent(in, 1, 2, 30.0, 8.0);
