@@ -44,6 +44,7 @@ struct ClosedLoopOptions {
   double sim_hz = 5.0;
   double plan_hz = 5.0;
   std::string method = "asvp";
+  std::string driver = "planner";
   std::string out = "closed_loop_out";
   bool no_episode_log = false;
   std::string log_voxels = "all";
@@ -85,6 +86,12 @@ int run_method(const ClosedLoopOptions& o, const std::string& method, const std:
     return kExitBadInput;
   }
   config.tracking = *tracking;
+  const auto driver = eval::parse_driver(o.driver);
+  if (!driver) {
+    std::fprintf(stderr, "asvp closed-loop: unknown --driver '%s'\n", o.driver.c_str());
+    return kExitBadInput;
+  }
+  config.driver = *driver;
   config.episode_log = !o.no_episode_log;
   config.log_all_voxels = o.log_voxels == "all";
   config.sim.lanes = o.lanes;
@@ -347,6 +354,12 @@ Runner register_closed_loop(CLI::App& app) {
                   "Planner method(s), comma-separated: built-in names (see `asvp methods`) or "
                   "preset JSON files; several = each over the same seeds into --out/<name>/ and a "
                   "comparison table (comparison.md, comparison.csv)")
+      ->capture_default_str();
+  sub->add_option("--driver", o->driver,
+                  "Who drives the ego: planner (the --method planner) or idm-mobil (highway-env's "
+                  "IDM + MOBIL with target speed = the speed limit, a reference for what the "
+                  "traffic allows; --method then only sets the ego's footprint)")
+      ->check(CLI::IsMember({"planner", "idm-mobil"}))
       ->capture_default_str();
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--no-episode-log", o->no_episode_log, "Do not write episode_seed<N>.jsonl");

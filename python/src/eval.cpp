@@ -78,6 +78,12 @@ void bind_config(py::module_& m) {
       .def_property_readonly("label", [](Tracking t) { return std::string(to_string(t)); },
                              "\"feedforward\" / \"perfect\"");
   m.def("parse_tracking", &parse_tracking, py::arg("name"), "The Tracking of a name, None for an unknown one.");
+  py::enum_<Driver>(m, "Driver", py::arithmetic(), doc::eval__Driver)
+      .value("PLANNER", Driver::kPlanner, doc::eval__Driver__kPlanner)
+      .value("IDM_MOBIL", Driver::kIdmMobil, doc::eval__Driver__kIdmMobil)
+      .def_property_readonly("label", [](Driver d) { return std::string(to_string(d)); },
+                             "\"planner\" / \"idm-mobil\"");
+  m.def("parse_driver", &parse_driver, py::arg("name"), "The Driver of a name, None for an unknown one.");
   m.def("method_names", &method_names, doc::eval__method_names);
   m.def("method_params", &method_params, py::arg("name"), doc::eval__method_params);
 
@@ -95,6 +101,7 @@ void bind_config(py::module_& m) {
       .ASVP_RW(ClosedLoopConfig, settle_band)
       .ASVP_RW(ClosedLoopConfig, episode_log)
       .ASVP_RW(ClosedLoopConfig, log_all_voxels)
+      .ASVP_RW(ClosedLoopConfig, driver)
       .def("planner_params", &ClosedLoopConfig::planner_params, doc::eval__ClosedLoopConfig__planner_params)
       .def("sim_config", &ClosedLoopConfig::sim_config, py::arg("seed"), doc::eval__ClosedLoopConfig__sim_config)
       .done(true);
@@ -183,6 +190,8 @@ void bind_records(py::module_& m) {
              return std::make_unique<PlannerController>(params, config);
            }),
            py::arg("params"), py::arg("config"));
+  py::class_<IdmMobilController, CycleController>(m, "IdmMobilController", doc::eval__IdmMobilController)
+      .def(py::init<const sim::SimConfig&>(), py::arg("sim"), doc::eval__IdmMobilController__IdmMobilController);
 
   Struct<CollisionRecord>(m, "CollisionRecord", doc::eval__CollisionRecord)
       .ASVP_RO(CollisionRecord, time)
@@ -264,7 +273,13 @@ void bind_runs(py::module_& m) {
       [](const ClosedLoopConfig& config, std::uint64_t seed, py::object controller, py::object episode_path) {
         auto episode = open_episode(episode_path);
         if (controller.is_none()) {
-          PlannerController planner(params_of(config), config);
+          const PlannerParams params = params_of(config);
+          if (config.driver == Driver::kIdmMobil) {
+            IdmMobilController driver(config.sim_config(seed));
+            py::gil_scoped_release release;
+            return run_closed_loop(config, seed, driver, episode.get());
+          }
+          PlannerController planner(params, config);
           py::gil_scoped_release release;
           return run_closed_loop(config, seed, planner, episode.get());
         }
@@ -275,8 +290,8 @@ void bind_runs(py::module_& m) {
       },
       py::arg("config"), py::arg("seed"), py::arg("controller") = py::none(), py::arg("episode_path") = py::none(),
       (std::string(doc::eval__run_closed_loop) +
-       "\n\ncontroller: a CycleController (e.g. a Python subclass); None = PlannerController with "
-       "config.planner_params() (the run then releases the GIL). episode_path: file for the episode log "
+       "\n\ncontroller: a CycleController (e.g. a Python subclass); None = config.driver's controller "
+       "(PlannerController with config.planner_params(), or IdmMobilController; the run then releases the GIL). episode_path: file for the episode log "
        "(JSON lines), None = no log. Raises ValueError for an unknown method or invalid scenario.")
           .c_str());
   m.def(
@@ -284,7 +299,13 @@ void bind_runs(py::module_& m) {
       [](const ClosedLoopConfig& config, sim::Simulator& simulator, py::object controller, py::object episode_path) {
         auto episode = open_episode(episode_path);
         if (controller.is_none()) {
-          PlannerController planner(params_of(config), config);
+          const PlannerParams params = params_of(config);
+          if (config.driver == Driver::kIdmMobil) {
+            IdmMobilController driver(simulator.config());
+            py::gil_scoped_release release;
+            return run_closed_loop(config, simulator, driver, episode.get());
+          }
+          PlannerController planner(params, config);
           py::gil_scoped_release release;
           return run_closed_loop(config, simulator, planner, episode.get());
         }
@@ -309,7 +330,7 @@ void bind_runs(py::module_& m) {
       },
       py::arg("config"), py::arg("first_seed"), py::arg("runs"), py::arg("threads") = 0,
       py::arg("episode_dir") = "",
-      (std::string(doc::eval__run_many) + "\n\nAlways with PlannerController (runs release the GIL).").c_str());
+      (std::string(doc::eval__run_many) + "\n\nWith config.driver's controller (runs release the GIL).").c_str());
 
   m.def("summary_json", &summary_json, py::arg("config"), py::arg("runs"), py::arg("with_timings") = true,
         doc::eval__summary_json);

@@ -19,6 +19,7 @@ REQUIRED_ENUMS = {
     "Status": asvp, "CandidateFailure": asvp, "Behavior": asvp, "LaneTag": asvp, "ObjectiveMode": asvp,
     "LateralTarget": asvp, "QpBackend": asvp, "FrontAgentMode": asvp,
     "data::ParamKind": asvp.data, "sim::CollisionPolicy": asvp.sim, "eval::Tracking": asvp.eval,
+    "eval::Driver": asvp.eval,
 }
 
 

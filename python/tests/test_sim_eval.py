@@ -193,3 +193,22 @@ def test_metric_helpers():
     assert "asvp" in ev.method_names()
     assert ev.method_params("no such method") is None
     assert ev.parse_tracking("perfect") == ev.Tracking.PERFECT
+
+
+def test_reference_driver_from_the_config_and_as_a_controller():
+    # config.driver = IDM_MOBIL: run_closed_loop / run_many drive the ego with the reference
+    # driver; the same class passed as a controller gives the same run.
+    config = short_config(minutes=0.2)
+    config.episode_log = False
+    config.driver = ev.Driver.IDM_MOBIL
+    assert ev.parse_driver("idm-mobil") == ev.Driver.IDM_MOBIL and ev.parse_driver("x") is None
+    by_config = ev.run_closed_loop(config, 2)
+    by_object = ev.run_closed_loop(config, 2, ev.IdmMobilController(config.sim_config(2)))
+    many = ev.run_many(config, 2, 1, threads=1)
+    assert np.array_equal(by_config.v_lon, by_object.v_lon)
+    assert np.array_equal(by_config.v_lon, many[0].v_lon)
+    assert all(c.qps == 0 for c in by_config.cycles)  # no planner ran
+    config.driver = ev.Driver.PLANNER
+    planned = ev.run_closed_loop(config, 2)
+    assert any(c.qps > 0 for c in planned.cycles)
+    assert json.loads(ev.summary_json(config, [planned]))["config"]["driver"] == "planner"

@@ -577,8 +577,14 @@ std::vector<RunOutput> run_many(const ClosedLoopConfig& config, std::uint64_t fi
     for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) {
       const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(i);
       try {
-        std::unique_ptr<CycleController> controller =
-            factory ? factory(seed) : std::make_unique<PlannerController>(*params, config);
+        std::unique_ptr<CycleController> controller;
+        if (factory) {
+          controller = factory(seed);
+        } else if (config.driver == Driver::kIdmMobil) {
+          controller = std::make_unique<IdmMobilController>(config.sim_config(seed));
+        } else {
+          controller = std::make_unique<PlannerController>(*params, config);
+        }
         std::ofstream file;
         std::ostream* episode = nullptr;
         if (!episode_dir.empty() && config.episode_log) {

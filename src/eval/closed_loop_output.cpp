@@ -32,6 +32,7 @@ Json config_json(const ClosedLoopConfig& config) {
   const std::optional<PlannerParams> p = config.planner_params();
   Json j;
   j["method"] = config.method;
+  j["driver"] = to_string(config.driver);
   j["minutes"] = config.minutes;
   j["tracking"] = to_string(config.tracking);
   j["feedforward_time"] = config.feedforward_time;

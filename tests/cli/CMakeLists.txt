@@ -10,6 +10,14 @@ file(GLOB ASVP_EXAMPLES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.json)
 
 add_test(NAME cli.help COMMAND ${ASVP_CLI} --help)
 add_test(NAME cli.demo COMMAND ${ASVP_CLI} demo)
+# The reference driver through the runner (exit 0 without a collision), and an unknown driver
+# refused.
+add_test(NAME cli.closed_loop.reference_driver
+  COMMAND ${ASVP_CLI} closed-loop --driver idm-mobil --minutes 0.5 --runs 2 --quiet --no-episode-log
+          --out ${CMAKE_CURRENT_BINARY_DIR}/reference_driver)
+add_test(NAME cli.closed_loop.unknown_driver
+  COMMAND ${ASVP_CLI} closed-loop --driver idm --minutes 0.1 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/unknown_driver)
+set_tests_properties(cli.closed_loop.unknown_driver PROPERTIES WILL_FAIL TRUE)
 # --param is repeatable and takes one value, so the file may come after it.
 add_test(NAME cli.plan.params_before_file
   COMMAND ${ASVP_CLI} plan --param v_max=18 --param objective=jerk_end ${PROJECT_SOURCE_DIR}/examples/01_free_road.json)

@@ -59,6 +59,14 @@ enum class Tracking : int {
 [[nodiscard]] const char* to_string(Tracking tracking);  ///< "feedforward" / "perfect"
 [[nodiscard]] std::optional<Tracking> parse_tracking(std::string_view name);
 
+/// Who drives the ego in a closed-loop run.
+enum class Driver : int {
+  kPlanner = 0,  ///< The planner (PlannerController).
+  kIdmMobil = 1, ///< highway-env's IDM + MOBIL as a reference driver (IdmMobilController).
+};
+[[nodiscard]] const char* to_string(Driver driver);  ///< "planner" / "idm-mobil"
+[[nodiscard]] std::optional<Driver> parse_driver(std::string_view name);
+
 /// One closed-loop experiment.
 struct ClosedLoopConfig {
   sim::SimConfig sim;            ///< The scenario (duration and seed are set per run).
@@ -89,6 +97,9 @@ struct ClosedLoopConfig {
   /// The episode log carries every voxel of each cycle's scene (true) or only those of the
   /// chosen sequence (false: about a third of the bytes, see docs/viewer.md).
   bool log_all_voxels = true;
+  /// Who drives the ego: the planner of `method` (default) or IdmMobilController, the
+  /// reference driver (the method's parameters then only set the ego's footprint).
+  Driver driver = Driver::kPlanner;
 
   /// The planner parameters this configuration runs with (method + overrides above);
   /// nullopt for an unknown method.
@@ -225,6 +236,30 @@ public:
 private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+/// A reference driver, not a planner: the ego driven by highway-env's own driver model, IDM +
+/// MOBIL with the simulator's parameters (SimConfig::idm, mobil, lateral), target speed = the
+/// road's speed limit, delta = the mean of the simulator's range, one lane decision per
+/// mobil.decision_period, steering by the simulator's lane P controller. It sees what the
+/// planner sees (the snapshot, SimConfig::see_behind applies); other vehicles' desired speeds
+/// are unknown to it, so in MOBIL they are taken as their current speeds, and the simulator's
+/// abort rule (a vehicle ahead heading for the same lane, closer than the desired gap) reads
+/// where a vehicle heads from its course. It tells how fast
+/// the traffic of a scenario lets a rule-based driver go (docs/results.md), within highway-env's
+/// limits (IDM a = 3 m/s^2, braking clipped at 6), not the planner's comfort limits.
+/// Cycle records: status success, behaviour keep / left / right by the lane it heads to.
+class IdmMobilController final : public CycleController {
+public:
+  /// `sim`: the run's simulator configuration (ClosedLoopConfig::sim_config()).
+  explicit IdmMobilController(const sim::SimConfig& sim);
+  [[nodiscard]] sim::EgoCommand plan(const sim::SimSnapshot& snapshot, CycleRecord& record,
+                                     bool detail) override;
+
+private:
+  sim::SimConfig sim_;
+  int target_lane_ = -1;            // lane the ego heads to (-1: not yet known)
+  long next_decision_step_ = 0;     // first simulation step of the next MOBIL decision
 };
 
 // ------------------------------------------------------------------ runs
