@@ -11,8 +11,9 @@ candidate) and classifies every planning cycle whose initial ego speed is below 
     lane-change outcome): "open" (nobody ahead within 80 m), "roomy" (the nearest car ahead is
     faster than the ego by > 0.5 m/s or > 50 m away) or "blocked" (a car ahead within 50 m,
     no faster, or one beside: within 3 m behind);
-  - for lane changes that succeeded but cost more than keeping: how often the car that bounds
-    the target-lane voxels is behind the ego (it takes away braking room) rather than ahead.
+  - for lane changes that succeeded but cost more than keeping: whether their target-lane voxels
+    are bounded by cars behind the ego only (which take away braking room), ahead only, or both
+    (needs logs with every voxel, the default --log-voxels all).
 
 Usage: scripts/slow_cycles.py [--below V] EPISODE.jsonl [...]
 """
@@ -41,14 +42,18 @@ def lane_room(cycle, behaviour, s0, v0):
     return "blocked"
 
 
-def rear_bounded(cycle, cand):
-    """True when the last voxel of a lane change's sequence is bounded by a car behind only."""
+def target_bounds(cycle, cand):
+    """Which agents bound the target-lane voxels of a lane change's sequence: "behind only",
+    "ahead only", "both" or "none"."""
     seq = (cand.get("sequence") or {}).get("voxels") or []
-    if not seq or not cycle.get("layers"):
-        return None
-    layer = cycle["layers"][len(seq) - 1]
-    v = layer["voxels"][seq[-1]]  # [index, lane, s_lo, s_hi, d_lo, d_hi, front, rear]
-    return v[7] >= 0 and v[6] < 0
+    ahead = behind = False
+    for i, k in enumerate(seq):
+        v = cycle["layers"][i]["voxels"][k]  # [index, lane, s_lo, s_hi, d_lo, d_hi, front, rear]
+        if v[1] == "C":
+            continue
+        ahead |= v[6] >= 0
+        behind |= v[7] >= 0
+    return "both" if ahead and behind else "behind only" if behind else "ahead only" if ahead else "none"
 
 
 def main():
@@ -86,9 +91,8 @@ def main():
                         tags.append((0, "lane change succeeded at the same cost (tie)"))
                     else:
                         tags.append((1, "lane change succeeded at a higher cost"))
-                        rb = rear_bounded(c, k)
-                        if rb is not None:
-                            costlier["target voxel bounded only by a car behind" if rb else "other"] += 1
+                        if c.get("layers"):
+                            costlier[(lane_room(c, b, s0, v0), target_bounds(c, k))] += 1
                 best = min(tags)[1]
                 if keep["failure"] != "none":
                     best += " (keep by the braking reserve)"
@@ -111,9 +115,10 @@ def main():
                 print(f"      {v:7d} {100.0 * v / max(kept, 1):5.1f} %  {t}")
     n = sum(costlier.values())
     if n:
-        print(f"lane changes costlier than keep ({n}):")
-        for k, v in costlier.most_common():
-            print(f"  {v:7d} {100.0 * v / n:5.1f} %  {k}")
+        print(f"lane changes costlier than keep ({n}), by their lane and the agents bounding their target-lane voxels:")
+        for (r, bound), v in sorted(costlier.items()):
+            in_room = sum(x for (r2, _), x in costlier.items() if r2 == r)
+            print(f"  {v:7d}  {r:8s} {bound:12s} ({100.0 * v / in_room:5.1f} % of {r})")
 
 
 if __name__ == "__main__":
