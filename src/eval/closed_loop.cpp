@@ -199,6 +199,10 @@ std::string header_line(const sim::Simulator& sim, const ClosedLoopConfig& confi
   std::string out = "{\"type\":\"header\",\"format\":\"asvp-closed-loop-episode-1\",\"seed\":" +
                     std::to_string(seed) + ",\"method\":";
   put_string(out, config.method);
+  if (config.driver != Driver::kPlanner) {  // planner logs stay as they were
+    out += ",\"driver\":";
+    put_string(out, to_string(config.driver));
+  }
   out += ",\"tracking\":";
   put_string(out, to_string(config.tracking));
   out += ",\"sim_hz\":";

@@ -327,9 +327,15 @@ Episode parse_closed_loop(std::string_view body, const std::string& name, const 
       if (e.vehicles.empty()) fail(name, "the header lists no vehicles");
       e.ego = 0;  // the simulator's vehicle 0 is the ego
       e.vehicles[0].role = "ego";
-      e.title = "Closed loop, seed " + std::to_string(integer(j, "seed")) + ", method " + method;
+      const std::string driver = text(j, "driver", "planner");
+      e.title = "Closed loop, seed " + std::to_string(integer(j, "seed")) +
+                (driver == "planner" ? ", method " + method : ", driver " + driver);
       e.info.push_back({"seed", std::to_string(integer(j, "seed"))});
-      e.info.push_back({"method", method});
+      if (driver == "planner") {
+        e.info.push_back({"method", method});
+      } else {
+        e.info.push_back({"driver", driver + " (reference driver, no planner)"});
+      }
       e.info.push_back({"tracking", text(j, "tracking")});
       e.info.push_back({"lanes", std::to_string(e.road.lanes) + " x " + fixed(e.road.lane_width, 2) + " m"});
       e.info.push_back({"speed limit", fixed(speed_limit, 2) + " m/s"});
