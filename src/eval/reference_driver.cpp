@@ -87,8 +87,8 @@ sim::EgoCommand IdmMobilController::plan(const sim::SimSnapshot& snapshot, Cycle
   if (target_lane_ < 0) target_lane_ = lane;
   if (target_lane_ != lane) {
     // The simulator's abort rule, with the other vehicle's target lane read from its motion
-    // (not observable): a vehicle ahead, in the lane beyond or behind the target, whose course
-    // points into the target lane, closer than the desired gap, ends the change.
+    // (not observable): a vehicle ahead in a lane next to the target lane, whose course points
+    // into it, closer than the desired gap, ends the change.
     for (const sim::PerceivedVehicle& a : snapshot.agents) {
       const double dx = a.state.x - e.x;
       const double lateral = std::sin(sim::course(a.state));
