@@ -11,6 +11,8 @@ candidate) and classifies every planning cycle whose initial ego speed is below 
     lane-change outcome): "open" (nobody ahead within 80 m), "roomy" (the nearest car ahead is
     faster than the ego by > 0.5 m/s or > 50 m away) or "blocked" (a car ahead within 50 m,
     no faster, or one beside: within 3 m behind);
+  - for lane changes into an open lane that found no voxel sequence: the nearest car behind in
+    that lane;
   - for lane changes that succeeded but cost more than keeping: whether their target-lane voxels
     are bounded by cars behind the ego only (which take away braking room), ahead only, or both
     (needs logs with every voxel, the default --log-voxels all).
@@ -42,6 +44,19 @@ def lane_room(cycle, behaviour, s0, v0):
     return "blocked"
 
 
+def car_behind(cycle, behaviour, s0, v0):
+    """The nearest car behind the ego in a neighbour lane (centre more than 3 m behind the ego's;
+    up to 5 m the two footprints still overlap along the road)."""
+    behind = [a for a in cycle["agents"] if a[6] & LANE_BIT[behaviour] and a[1] <= s0 - 3.0]
+    if not behind:
+        return "no car behind"
+    a = max(behind, key=lambda a: a[1])
+    gap = s0 - a[1]
+    where = ("3-5 m (overlapping the ego)" if gap < 5.0 else "5-15 m" if gap < 15.0 else
+             "15-30 m" if gap < 30.0 else ">= 30 m")
+    return f"car behind {where}, {'faster' if a[3] > v0 else 'not faster'} than the ego"
+
+
 def target_bounds(cycle, cand):
     """Which agents bound the target-lane voxels of a lane change's sequence: "behind only",
     "ahead only", "both" or "none"."""
@@ -64,6 +79,7 @@ def main():
     outcome = collections.Counter()
     room = collections.Counter()
     costlier = collections.Counter()
+    no_sequence_open = collections.Counter()
     total = 0
     for path in args.logs:
         with open(path) as f:
@@ -87,6 +103,8 @@ def main():
                     k = cands[b]
                     if k["failure"] != "none":
                         tags.append((4 if k["failure"] == "no_lane" else 3, "lane change failed: " + k["failure"]))
+                        if k["failure"] == "no_sequence" and lane_room(c, b, s0, v0) == "open":
+                            no_sequence_open[car_behind(c, b, s0, v0)] += 1
                     elif keep["failure"] == "none" and k["selection_cost"] == keep["selection_cost"]:
                         tags.append((0, "lane change succeeded at the same cost (tie)"))
                     else:
@@ -113,6 +131,11 @@ def main():
         for (r2, t), v in room.most_common():
             if r2 == r:
                 print(f"      {v:7d} {100.0 * v / max(kept, 1):5.1f} %  {t}")
+    m = sum(no_sequence_open.values())
+    if m:
+        print(f"lane changes into an open lane without a sequence ({m}), by the nearest car behind in that lane:")
+        for k, v in no_sequence_open.most_common():
+            print(f"  {v:7d} {100.0 * v / m:5.1f} %  {k}")
     n = sum(costlier.values())
     if n:
         print(f"lane changes costlier than keep ({n}), by their lane and the agents bounding their target-lane voxels:")
