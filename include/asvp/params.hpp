@@ -97,6 +97,18 @@ struct PlannerParams {
   /// that the coupling makes infeasible is solved once more with the paper's limits
   /// (Candidate::lateral_coupling_dropped).
   double lateral_speed_ratio = 0.35;
+  /// Our choice (docs/pipeline.md, "Lateral motion at low speed"; false = the coupling above
+  /// alone): with the coupling on and the initial s speed v0 below sqrt(a_d_max /
+  /// curvature_max) (3.5 m/s by default), the d QP's lateral acceleration is kept within
+  /// curvature_max * v^2 and its jerk within curvature_max * v^2 per second (v the segment's
+  /// lowest s speed), and the lateral stop from the initial lateral speed runs at
+  /// curvature_max * v0^2 instead of a_d_max (bound_lateral_at_low_speed(), trajectory_qp.hpp):
+  /// a car turns its course by at most curvature_max per metre, so at 1 m/s it cannot stop a
+  /// lateral drift within centimetres. Without it, a creeping ego askew in its lane re-aligned
+  /// within centimetres each cycle, and the feed-forward steering zig-zagged (closed loop,
+  /// density 1.5, seed 33: lateral jerk 44 m/s^3). When the bounds leave the d QP infeasible it
+  /// is solved with the coupling alone (Candidate::low_speed_lateral_relaxed).
+  bool low_speed_lateral_bounds = true;
 
   /// Predict an agent braking harder than braking_prediction_min_decel (Agent::accel, as
   /// perceived) to go on braking at that deceleration until it stands, in the voxels, the

@@ -66,6 +66,9 @@ struct Candidate {
   /// The last attempt's d QP was infeasible with the lateral speed tied to the s plan
   /// (PlannerParams::lateral_speed_ratio) and was solved again with the axis limits alone.
   bool lateral_coupling_dropped = false;
+  /// The last attempt's d QP was infeasible with the low-speed lateral bounds
+  /// (PlannerParams::low_speed_lateral_bounds) and was solved again without them.
+  bool low_speed_lateral_relaxed = false;
   double sequence_cost = 0.0;              ///< Edge costs of the used part of the sequence.
   double selection_cost = 0.0;             ///< What selection compared (with missing layers).
   double qp_objective = 0.0;               ///< s + d objective of the successful solve.

@@ -87,6 +87,26 @@ void couple_lateral_speed(const std::vector<double>& knots, std::span<const doub
                           const AxisState& d0, const PlannerParams& params,
                           std::vector<SegmentLimits>& d_limits);
 
+/// Lateral motion at low speed (PlannerParams::low_speed_lateral_bounds, our choice): a car
+/// turns its course by at most k = curvature_max per metre, so its lateral acceleration is at
+/// most about k v^2. With v0 the initial s speed (the first velocity control point of
+/// s_points) and a_stop = k v0^2: when a_stop < a_d_max, `d_limits` (the axis limits) are
+/// coupled as by couple_lateral_speed() but with the lateral stop at max(a_stop, 0.05 m/s^2)
+/// and j_d_max, and then on every segment i, vmin_i as there:
+///   |acceleration| <= max(k vmin_i^2, 1.1 a_stop, 0.05 m/s^2), on segment 0 at least
+///                     |d0.accel| + 0.05 (the first control point is the initial state),
+///   |jerk|         <= max(k vmin_i^2 / (1 s), 0.05 m/s^3),
+/// each side only where it lies within the axis limit (a side widened for the initial state
+/// stays).
+/// @return true when it bounded anything; false (d_limits untouched) when v0 >= sqrt(a_d_max /
+/// k), k <= 0, lateral_speed_ratio <= 0, low_speed_lateral_bounds is off, or the sizes and
+/// states fail couple_lateral_speed()'s conditions.
+/// @warning As with the coupling, the d QP can become infeasible; the planner then solves it
+/// with the coupling alone (Candidate::low_speed_lateral_relaxed).
+bool bound_lateral_at_low_speed(const std::vector<double>& knots, std::span<const double> s_points,
+                                const AxisState& d0, const PlannerParams& params,
+                                std::vector<SegmentLimits>& d_limits);
+
 /// The QP of one axis. `limits` as returned by axis_limits() for the corridor's knots.
 /// Variables: the 6 position control points of every segment (actual positions, the paper's
 /// dT * p). Equalities (3 n rows): c_{0,0} = position, first velocity / acceleration control

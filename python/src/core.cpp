@@ -286,6 +286,7 @@ void bind_params(py::module_& m) {
       .ASVP_RW(PlannerParams, curvature_max)
       .ASVP_RW(PlannerParams, curvature_check_min_speed)
       .ASVP_RW(PlannerParams, lateral_speed_ratio)
+      .ASVP_RW(PlannerParams, low_speed_lateral_bounds)
       .ASVP_RW(PlannerParams, braking_prediction)
       .ASVP_RW(PlannerParams, braking_prediction_min_decel)
       .ASVP_RW(PlannerParams, response_time)

@@ -375,6 +375,7 @@ void bind_result(py::module_& m) {
       .ASVP_RO(Candidate, layers_used)
       .ASVP_RO(Candidate, tail_removals)
       .ASVP_RO(Candidate, lateral_coupling_dropped)
+      .ASVP_RO(Candidate, low_speed_lateral_relaxed)
       .ASVP_RO(Candidate, qps_solved)
       .ASVP_RO(Candidate, sequence_cost)
       .ASVP_RO(Candidate, selection_cost)

@@ -80,6 +80,7 @@ const std::vector<Field>& fields() {
       {"curvature_max", &PlannerParams::curvature_max},
       {"curvature_check_min_speed", &PlannerParams::curvature_check_min_speed},
       {"lateral_speed_ratio", &PlannerParams::lateral_speed_ratio},
+      {"low_speed_lateral_bounds", &PlannerParams::low_speed_lateral_bounds},
       {"braking_prediction", &PlannerParams::braking_prediction},
       {"braking_prediction_min_decel", &PlannerParams::braking_prediction_min_decel},
       {"response_time", &PlannerParams::response_time},

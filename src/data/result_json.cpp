@@ -143,6 +143,7 @@ Json build(const PlanResult& r, const ResultJsonOptions& o) {
     cj["layers_used"] = c.layers_used;
     cj["tail_removals"] = c.tail_removals;
     cj["lateral_coupling_dropped"] = c.lateral_coupling_dropped;
+    cj["low_speed_lateral_relaxed"] = c.low_speed_lateral_relaxed;
     cj["qps_solved"] = c.qps_solved;
     if (c.sequence) {
       cj["sequence"] = Json{{"voxels", c.sequence->voxels},

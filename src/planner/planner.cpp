@@ -420,6 +420,7 @@ struct CandidateWorkspace {
   std::vector<double> knots;             // of the current length
   std::vector<SegmentLimits> s_limits, d_limits;
   std::vector<SegmentLimits> d_coupled;  // d_limits with the lateral speed tied to the s plan
+  std::vector<SegmentLimits> d_low;      // ... and the low-speed lateral bounds
   std::vector<SegmentLimits> comfort_limits;  // braking-reserve pass: the comfort s limits
   detail::AxisQpBuilder qp;              // the axis QPs (constant matrices kept)
   detail::VerificationWorkspace verification;
@@ -561,6 +562,7 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
     cand.layers_used = len;
     cand.tail_removals = full_len - len;
     cand.lateral_coupling_dropped = false;
+    cand.low_speed_lateral_relaxed = false;
 
     auto t_solve = Clock::now();
     if (ws.xs.size() <= static_cast<std::size_t>(len)) {
@@ -574,17 +576,22 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
     (void)solve_axis_qp(solver, qs, ys, xs);
     ++cand.qps_solved;
     timing.qp_solve_us += micros_since(t_solve);
-    // The d limits: tied to the s plan just solved (lateral_speed_ratio), or, when that leaves
-    // the d QP infeasible, the axis limits alone.
+    // The d limits: tied to the s plan just solved (lateral_speed_ratio), below 3.5 m/s also
+    // bounded like a turning car (low_speed_lateral_bounds); each time that leaves the d QP
+    // infeasible, the next looser set: the coupling alone, then the axis limits alone.
     const std::vector<SegmentLimits>* d_used = &ws.d_limits;
+    bool low_speed = false;
     if (xs.status == QpStatus::kSolved) {
       const bool coupled = params.lateral_speed_ratio > 0.0;
       if (coupled) {
         t_build = Clock::now();
+        const std::span<const double> s_plan(xs.x.data(), static_cast<std::size_t>(xs.x.size()));
         ws.d_coupled = ws.d_limits;
-        couple_lateral_speed(knots, std::span<const double>(xs.x.data(), static_cast<std::size_t>(xs.x.size())),
-                             d0, params, ws.d_coupled);
+        couple_lateral_speed(knots, s_plan, d0, params, ws.d_coupled);
         d_used = &ws.d_coupled;
+        ws.d_low = ws.d_limits;
+        low_speed = bound_lateral_at_low_speed(knots, s_plan, d0, params, ws.d_low);
+        if (low_speed) d_used = &ws.d_low;
         timing.qp_build_us += micros_since(t_build);
       }
       const auto solve_d = [&] {
@@ -597,6 +604,11 @@ bool solve_candidate(Candidate& cand, const VoxelSet& voxels, const Scene& scene
         timing.qp_solve_us += micros_since(t_solve);
       };
       solve_d();
+      if (low_speed && xd.status != QpStatus::kSolved) {
+        d_used = &ws.d_coupled;
+        cand.low_speed_lateral_relaxed = true;
+        solve_d();
+      }
       if (coupled && xd.status != QpStatus::kSolved) {
         d_used = &ws.d_limits;
         cand.lateral_coupling_dropped = true;
@@ -673,6 +685,7 @@ void reset_candidate(Candidate& cand, Behavior behavior) {
   cand.tail_removals = 0;
   cand.qps_solved = 0;
   cand.lateral_coupling_dropped = false;
+  cand.low_speed_lateral_relaxed = false;
   cand.sequence_cost = 0.0;
   cand.selection_cost = 0.0;
   cand.qp_objective = 0.0;

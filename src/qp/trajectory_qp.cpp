@@ -144,33 +144,46 @@ QpProblem invalid_problem() {
 
 }  // namespace
 
-void couple_lateral_speed(const std::vector<double>& knots, std::span<const double> s_points,
-                          const AxisState& d0, const PlannerParams& params,
-                          std::vector<SegmentLimits>& d_limits) {
+namespace {
+
+// Whether couple_lateral_speed()'s inputs are usable for n = d_limits.size() segments.
+bool coupling_inputs_usable(const std::vector<double>& knots, std::span<const double> s_points,
+                            const AxisState& d0, const PlannerParams& params, std::size_t n) {
+  return n > 0 && knots.size() == n + 1 && s_points.size() == static_cast<std::size_t>(kCp) * n &&
+         std::isfinite(d0.velocity) && std::isfinite(d0.accel) && params.a_d_max > 0.0 &&
+         params.j_d_max > 0.0;
+}
+
+// The smallest velocity control point of segment i of the s plan (clamped at 0): by the convex
+// hull property a lower bound of s_dot there [m/s]. @pre knots[i + 1] > knots[i].
+double slowest_s_speed(const std::vector<double>& knots, std::span<const double> s_points, std::size_t i) {
+  const double h = knots[i + 1] - knots[i];
+  const Eigen::Map<const Eigen::Matrix<double, kCp, 1>> c(s_points.data() + kCp * i);
+  const Eigen::Matrix<double, kCp - 1, 1> velocity = detail::fixed_derivative_map(1, h).topRows<kCp - 1>() * c;
+  return std::max(0.0, velocity.minCoeff());
+}
+
+// couple_lateral_speed() with the lateral stop from d0 at stop_accel (> 0) instead of a_d_max.
+void couple_lateral_speed_with_stop(const std::vector<double>& knots, std::span<const double> s_points,
+                                    const AxisState& d0, const PlannerParams& params,
+                                    double stop_accel, std::vector<SegmentLimits>& d_limits) {
   const double ratio = params.lateral_speed_ratio;
-  if (!(ratio > 0.0)) {
-    return;
-  }
   const std::size_t n = d_limits.size();
-  if (n == 0 || knots.size() != n + 1 || s_points.size() != static_cast<std::size_t>(kCp) * n ||
-      !std::isfinite(d0.velocity) || !std::isfinite(d0.accel) || !(params.a_d_max > 0.0) ||
-      !(params.j_d_max > 0.0)) {
+  if (!(ratio > 0.0) || !coupling_inputs_usable(knots, s_points, d0, params, n)) {
     return;
   }
   // What bringing the initial lateral speed to rest needs, with the margin of a quintic that
   // cannot follow the constant-jerk profile exactly.
   constexpr double kStopFactor = 1.1;
   constexpr double kStopFloor = 0.01;  // [m/s]
-  const StopProfile stop = stop_profile(d0.velocity, d0.accel, params.a_d_max, params.j_d_max);
+  const StopProfile stop = stop_profile(d0.velocity, d0.accel, stop_accel, params.j_d_max);
   const double t0 = knots.front();
   for (std::size_t i = 0; i < n; ++i) {
     const double h = knots[i + 1] - knots[i];
     if (!(h > 0.0) || !std::isfinite(h)) {
       return;
     }
-    const Eigen::Map<const Eigen::Matrix<double, kCp, 1>> c(s_points.data() + kCp * i);
-    const Eigen::Matrix<double, kCp - 1, 1> velocity = detail::fixed_derivative_map(1, h).topRows<kCp - 1>() * c;
-    const double slowest = std::max(0.0, velocity.minCoeff());
+    const double slowest = slowest_s_speed(knots, s_points, i);
     const double need = stop_profile_peak_speed(stop, knots[i] - t0, knots[i + 1] - t0);
     const double bound = std::max(ratio * slowest, kStopFactor * need + kStopFloor);
     Interval& v = d_limits[i].velocity;
@@ -181,6 +194,56 @@ void couple_lateral_speed(const std::vector<double>& knots, std::span<const doub
       v.lo = std::max(v.lo, -bound);
     }
   }
+}
+
+// Narrows `range` to [-bound, bound] on each side that lies within +-limit.
+void narrow_within(Interval& range, double bound, double limit) {
+  if (range.hi <= limit) range.hi = std::min(range.hi, bound);
+  if (range.lo >= -limit) range.lo = std::max(range.lo, -bound);
+}
+
+}  // namespace
+
+void couple_lateral_speed(const std::vector<double>& knots, std::span<const double> s_points,
+                          const AxisState& d0, const PlannerParams& params,
+                          std::vector<SegmentLimits>& d_limits) {
+  couple_lateral_speed_with_stop(knots, s_points, d0, params, params.a_d_max, d_limits);
+}
+
+bool bound_lateral_at_low_speed(const std::vector<double>& knots, std::span<const double> s_points,
+                                const AxisState& d0, const PlannerParams& params,
+                                std::vector<SegmentLimits>& d_limits) {
+  const double k = params.curvature_max;
+  const std::size_t n = d_limits.size();
+  if (!params.low_speed_lateral_bounds || !(k > 0.0) || !(params.lateral_speed_ratio > 0.0) ||
+      !coupling_inputs_usable(knots, s_points, d0, params, n)) {
+    return false;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(knots[i + 1] > knots[i]) || !std::isfinite(knots[i + 1] - knots[i])) return false;
+  }
+  // Floors keep every bound positive (a standing plan may still correct by millimetres).
+  constexpr double kAccelFloor = 0.05;  // [m/s^2]
+  constexpr double kJerkFloor = 0.05;   // [m/s^3]
+  constexpr double kStopMargin = 1.1;   // the quintic's margin over the constant-jerk stop
+  constexpr double kPerSecond = 1.0;    // jerk bound = acceleration bound per this [1/s]
+  const Eigen::Map<const Eigen::Matrix<double, kCp, 1>> first(s_points.data());
+  const double v0 =
+      std::max(0.0, (detail::fixed_derivative_map(1, knots[1] - knots[0]).topRows<kCp - 1>() * first)(0));
+  const double a_stop = k * v0 * v0;
+  if (!(a_stop < params.a_d_max)) {
+    return false;
+  }
+  const double stop_accel = std::max(a_stop, kAccelFloor);
+  couple_lateral_speed_with_stop(knots, s_points, d0, params, stop_accel, d_limits);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double slowest = slowest_s_speed(knots, s_points, i);
+    double accel = std::max({k * slowest * slowest, kStopMargin * stop_accel, kAccelFloor});
+    if (i == 0) accel = std::max(accel, std::abs(d0.accel) + kAccelFloor);
+    narrow_within(d_limits[i].acceleration, accel, params.a_d_max);
+    narrow_within(d_limits[i].jerk, std::max(k * slowest * slowest * kPerSecond, kJerkFloor), params.j_d_max);
+  }
+  return true;
 }
 
 std::vector<double> corridor_knots(const Corridor& corridor) {

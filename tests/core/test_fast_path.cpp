@@ -179,15 +179,25 @@ ReferenceCandidate reference_candidate(const VoxelSequence& seq, const VoxelSet&
     QpSolution ys, xs, xd;
     (void)solve_axis_qp(solver, qs, ys, xs);
     ++cand.qps_solved;
-    // The d limits tied to the s plan (lateral_speed_ratio); the axis limits alone when the
-    // d QP is not solved with them.
+    // The d limits tied to the s plan (lateral_speed_ratio), below 3.5 m/s also the low-speed
+    // bounds; when the d QP is not solved, the coupling alone, then the axis limits alone.
     std::vector<SegmentLimits> d_limits = d_axis;
     if (xs.status == QpStatus::kSolved) {
-      couple_lateral_speed(knots, std::span<const double>(xs.x.data(), static_cast<std::size_t>(xs.x.size())),
-                           d0, params, d_limits);
+      const std::span<const double> s_plan(xs.x.data(), static_cast<std::size_t>(xs.x.size()));
+      couple_lateral_speed(knots, s_plan, d0, params, d_limits);
+      std::vector<SegmentLimits> low = d_axis;
+      const bool low_speed = bound_lateral_at_low_speed(knots, s_plan, d0, params, low);
+      const std::vector<SegmentLimits> coupled = d_limits;
+      if (low_speed) d_limits = low;
       (void)solve_axis_qp(solver, reduce_axis_qp(build_axis_qp(Axis::kD, corridor, d0, d_limits, params), corridor),
                           ys, xd);
       ++cand.qps_solved;
+      if (low_speed && xd.status != QpStatus::kSolved) {
+        d_limits = coupled;
+        (void)solve_axis_qp(solver, reduce_axis_qp(build_axis_qp(Axis::kD, corridor, d0, d_limits, params), corridor),
+                            ys, xd);
+        ++cand.qps_solved;
+      }
       if (params.lateral_speed_ratio > 0.0 && xd.status != QpStatus::kSolved) {
         d_limits = d_axis;
         (void)solve_axis_qp(solver, reduce_axis_qp(build_axis_qp(Axis::kD, corridor, d0, d_limits, params), corridor),

@@ -109,6 +109,94 @@ TEST(LateralCoupling, MismatchedSizesAndBadStateChangeNothing) {
   for (std::size_t i = 0; i < limits.size(); ++i) EXPECT_EQ(limits[i].velocity.hi, before[i].velocity.hi);
 }
 
+// bound_lateral_at_low_speed(): a 1 m/s plan with k = curvature_max = 0.16 1/m: a_stop =
+// 0.16 m/s^2, so |acceleration| <= max(0.16 * 1^2, 1.1 * 0.16, 0.05) = 0.176 and |jerk| <=
+// max(0.16, 0.05) = 0.16 on every segment; the first also lets the initial acceleration stand.
+TEST(LowSpeedLateral, HandComputedBoundsAtOneMetrePerSecond) {
+  const PlannerParams params;  // curvature_max 0.16, a_d_max = j_d_max = 2, ratio 0.35
+  const std::vector<double> speeds(7, 1.0);
+  auto limits = axis_limits(Axis::kD, kKnots, 0.0, 0.0, params);
+  ASSERT_TRUE(bound_lateral_at_low_speed(kKnots, constant_speed_points(kKnots, speeds), {0.0, 0.0, 0.0},
+                                         params, limits));
+  for (std::size_t i = 0; i < limits.size(); ++i) {
+    EXPECT_NEAR(limits[i].acceleration.hi, 0.176, 1e-12) << i;
+    EXPECT_NEAR(limits[i].acceleration.lo, -0.176, 1e-12) << i;
+    EXPECT_NEAR(limits[i].jerk.hi, 0.16, 1e-12) << i;
+    EXPECT_NEAR(limits[i].jerk.lo, -0.16, 1e-12) << i;
+    EXPECT_NEAR(limits[i].velocity.hi, 0.35, 1e-12) << i;  // the coupling: 0.35 * 1 m/s
+  }
+  // An initial lateral acceleration of 0.5 m/s^2 (inside the axis limits): segment 0 keeps
+  // 0.5 + 0.05, the others the speed's bound.
+  auto with_a0 = axis_limits(Axis::kD, kKnots, 0.0, 0.5, params);
+  ASSERT_TRUE(bound_lateral_at_low_speed(kKnots, constant_speed_points(kKnots, speeds), {0.0, 0.0, 0.5},
+                                         params, with_a0));
+  EXPECT_NEAR(with_a0[0].acceleration.hi, 0.55, 1e-12);
+  EXPECT_NEAR(with_a0[1].acceleration.hi, 0.176, 1e-12);
+  // A slower segment (0.2 m/s) gets the stop's bound 1.1 * 0.16, and its jerk the floor 0.05
+  // (0.16 * 0.04 = 0.0064 is below it).
+  std::vector<double> slower = speeds;
+  slower[3] = 0.2;
+  auto mixed = axis_limits(Axis::kD, kKnots, 0.0, 0.0, params);
+  ASSERT_TRUE(bound_lateral_at_low_speed(kKnots, constant_speed_points(kKnots, slower), {0.0, 0.0, 0.0},
+                                         params, mixed));
+  EXPECT_NEAR(mixed[3].acceleration.hi, 0.176, 1e-12);
+  EXPECT_NEAR(mixed[3].jerk.hi, 0.05, 1e-12);
+}
+
+TEST(LowSpeedLateral, StopFromTheInitialLateralSpeedRunsAtTheTurningLimit) {
+  // 0.2 m/s with 0.15 m/s lateral speed: a_stop = 0.16 * 0.2^2 = 0.0064 m/s^2, below the floor,
+  // so the stop runs at 0.05 m/s^2 (about 3 s) instead of a_d_max = j_d_max = 2 (0.55 s), and
+  // the speed bound of every segment is max(0.35 * 0.2, 1.1 * that stop's peak there + 0.01);
+  // acceleration max(0.0064, 1.1 * 0.05, 0.05) = 0.055, jerk the floor 0.05.
+  const PlannerParams params;
+  const std::vector<double> speeds(7, 0.2);
+  const AxisState d0{0.0, 0.15, 0.0};
+  auto coupled = axis_limits(Axis::kD, kKnots, 0.15, 0.0, params);
+  auto low = coupled;
+  couple_lateral_speed(kKnots, constant_speed_points(kKnots, speeds), d0, params, coupled);
+  ASSERT_TRUE(bound_lateral_at_low_speed(kKnots, constant_speed_points(kKnots, speeds), d0, params, low));
+  const StopProfile gentle = stop_profile(0.15, 0.0, 0.05, params.j_d_max);
+  const StopProfile hard = stop_profile(0.15, 0.0, params.a_d_max, params.j_d_max);
+  EXPECT_NEAR(hard.stop_time(), 2.0 * std::sqrt(0.15 / 2.0), 1e-9);  // triangle: 2 sqrt(v / j)
+  EXPECT_NEAR(gentle.stop_time(), 0.15 / 0.05 + 0.05 / 2.0, 1e-9);   // trapezoid: v / a + a / j
+  for (std::size_t i = 0; i < low.size(); ++i) {
+    const double want = std::max(0.35 * 0.2, 1.1 * stop_profile_peak_speed(gentle, kKnots[i], kKnots[i + 1]) + 0.01);
+    EXPECT_NEAR(low[i].velocity.hi, want, 1e-12) << i;
+    EXPECT_NEAR(low[i].acceleration.hi, 0.055, 1e-12) << i;
+    EXPECT_NEAR(low[i].jerk.hi, 0.05, 1e-12) << i;
+  }
+  // After 0.55 s the hard stop is over and the coupling alone allows 0.07 m/s; the gentle stop
+  // still needs more, so the low-speed set is looser in speed there and tighter in acceleration.
+  EXPECT_NEAR(coupled[2].velocity.hi, 0.07, 1e-12);
+  EXPECT_GT(low[2].velocity.hi, coupled[2].velocity.hi + 0.05);
+  EXPECT_EQ(coupled[2].acceleration.hi, params.a_d_max);
+}
+
+TEST(LowSpeedLateral, NothingAboveTheSpeedOrWhenSwitchedOff) {
+  PlannerParams params;
+  // sqrt(2 / 0.16) = 3.54 m/s: at 4 m/s the car can turn as fast as a_d_max allows.
+  const auto before = axis_limits(Axis::kD, kKnots, 0.0, 0.0, params);
+  auto fast = before;
+  EXPECT_FALSE(bound_lateral_at_low_speed(kKnots, constant_speed_points(kKnots, std::vector<double>(7, 4.0)),
+                                          {0.0, 0.0, 0.0}, params, fast));
+  params.low_speed_lateral_bounds = false;
+  auto off = before;
+  EXPECT_FALSE(bound_lateral_at_low_speed(kKnots, constant_speed_points(kKnots, std::vector<double>(7, 1.0)),
+                                          {0.0, 0.0, 0.0}, params, off));
+  params.low_speed_lateral_bounds = true;
+  params.lateral_speed_ratio = 0.0;  // the paper's independent axes: no coupling, no bounds
+  auto paper = before;
+  EXPECT_FALSE(bound_lateral_at_low_speed(kKnots, constant_speed_points(kKnots, std::vector<double>(7, 1.0)),
+                                          {0.0, 0.0, 0.0}, params, paper));
+  for (const auto* l : {&fast, &off, &paper}) {
+    for (std::size_t i = 0; i < before.size(); ++i) {
+      EXPECT_EQ((*l)[i].acceleration.hi, before[i].acceleration.hi);
+      EXPECT_EQ((*l)[i].jerk.hi, before[i].jerk.hi);
+      EXPECT_EQ((*l)[i].velocity.hi, before[i].velocity.hi);
+    }
+  }
+}
+
 TEST(StopProfilePeakSpeed, MatchesDenseSampling) {
   std::mt19937_64 rng(41);
   std::uniform_real_distribution<double> v(-3.0, 3.0), a(-3.0, 3.0), t(0.0, 3.0);

@@ -343,6 +343,29 @@ TEST(ClosedLoopPlanner, SmokeSixtySecondsTwoSeeds) {
   }
 }
 
+TEST(ClosedLoopPlanner, CreepingAskewEgoDoesNotZigZag) {
+  // Density 1.5, seed 33, the first 12 s: boxed in at the start, the ego creeps at 0.45-1.5 m/s
+  // 0.1-0.16 rad askew after an aborted lane change (docs/results.md, session 8). Without the
+  // low-speed lateral bounds each plan re-aligned the heading within centimetres, and the
+  // feed-forward steering overshot every step: lateral jerk up to 44 m/s^3, RMS 15 over these
+  // 12 s (measured with the switch off, the last expectations).
+  ClosedLoopConfig config = short_config(0.2);
+  config.sim.density = 1.5;
+  config.episode_log = false;
+  PlannerParams params = *config.planner_params();
+  ASSERT_TRUE(params.low_speed_lateral_bounds);
+  PlannerController bounded(params, config);
+  const RunOutput with = run_closed_loop(config, 33, bounded);
+  EXPECT_TRUE(with.metrics.collisions.empty());
+  EXPECT_LT(with.metrics.j_lat.max_abs, 25.0);
+  EXPECT_LT(with.metrics.j_lat.rms, 6.0);
+  params.low_speed_lateral_bounds = false;
+  PlannerController unbounded(params, config);
+  const RunOutput without = run_closed_loop(config, 33, unbounded);
+  EXPECT_GT(without.metrics.j_lat.max_abs, 30.0);
+  EXPECT_GT(without.metrics.j_lat.rms, 2.0 * with.metrics.j_lat.rms);
+}
+
 TEST(ClosedLoopPlanner, SeededRunIsBitIdentical) {
   const ClosedLoopConfig config = short_config(0.5);
   const PlannerParams params = *config.planner_params();
