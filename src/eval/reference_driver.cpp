@@ -38,7 +38,6 @@ double longitudinal_speed(const sim::VehicleState& s) { return s.speed * std::co
 // with their current speed as the desired one (their desire is not observable).
 struct Seen {
   double x = 0.0;
-  double speed = 0.0;
   sim::IdmVehicle idm;
 };
 
@@ -56,10 +55,10 @@ sim::EgoCommand IdmMobilController::plan(const sim::SimSnapshot& snapshot, Cycle
                                          bool /*detail*/) {
   const sim::VehicleState& e = snapshot.ego.state;
   const double delta = 0.5 * (sim_.idm.delta_min + sim_.idm.delta_max);
-  const Seen ego{e.x, longitudinal_speed(e), sim::IdmVehicle{longitudinal_speed(e), snapshot.speed_limit, delta}};
+  const Seen ego{e.x, sim::IdmVehicle{longitudinal_speed(e), snapshot.speed_limit, delta}};
   const auto seen = [&](const sim::PerceivedVehicle& a) {
     const double v = std::max(longitudinal_speed(a.state), 0.0);
-    return Seen{a.state.x, v, sim::IdmVehicle{v, std::max(v, 1e-3), delta}};
+    return Seen{a.state.x, sim::IdmVehicle{v, std::max(v, 1e-3), delta}};
   };
   const auto around = [&](double x, int lane) {
     Around out;
@@ -79,7 +78,7 @@ sim::EgoCommand IdmMobilController::plan(const sim::SimSnapshot& snapshot, Cycle
   // IDM acceleration of `self` behind `leader` (none: free road).
   const auto behind = [&](const Seen& self, const std::optional<Seen>& leader) {
     std::optional<sim::IdmLeader> lead;
-    if (leader) lead = sim::IdmLeader{leader->x - self.x, leader->speed};
+    if (leader) lead = sim::IdmLeader{leader->x - self.x, leader->idm.speed};
     return sim::idm_acceleration(self.idm, lead, sim_.idm);
   };
 

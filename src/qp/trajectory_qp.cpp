@@ -154,13 +154,17 @@ bool coupling_inputs_usable(const std::vector<double>& knots, std::span<const do
          params.j_d_max > 0.0;
 }
 
-// The smallest velocity control point of segment i of the s plan (clamped at 0): by the convex
-// hull property a lower bound of s_dot there [m/s]. @pre knots[i + 1] > knots[i].
-double slowest_s_speed(const std::vector<double>& knots, std::span<const double> s_points, std::size_t i) {
-  const double h = knots[i + 1] - knots[i];
+// The 5 velocity control points of segment i of the s plan [m/s]. @pre knots[i + 1] > knots[i].
+Eigen::Matrix<double, kCp - 1, 1> s_velocity_points(const std::vector<double>& knots,
+                                                    std::span<const double> s_points, std::size_t i) {
   const Eigen::Map<const Eigen::Matrix<double, kCp, 1>> c(s_points.data() + kCp * i);
-  const Eigen::Matrix<double, kCp - 1, 1> velocity = detail::fixed_derivative_map(1, h).topRows<kCp - 1>() * c;
-  return std::max(0.0, velocity.minCoeff());
+  return detail::fixed_derivative_map(1, knots[i + 1] - knots[i]).topRows<kCp - 1>() * c;
+}
+
+// The smallest velocity control point of segment i (clamped at 0): by the convex hull property
+// a lower bound of s_dot there [m/s].
+double slowest_s_speed(const std::vector<double>& knots, std::span<const double> s_points, std::size_t i) {
+  return std::max(0.0, s_velocity_points(knots, s_points, i).minCoeff());
 }
 
 // couple_lateral_speed() with the lateral stop from d0 at stop_accel (> 0) instead of a_d_max.
@@ -227,9 +231,7 @@ bool bound_lateral_at_low_speed(const std::vector<double>& knots, std::span<cons
   constexpr double kJerkFloor = 0.05;   // [m/s^3]
   constexpr double kStopMargin = 1.1;   // the quintic's margin over the constant-jerk stop
   constexpr double kPerSecond = 1.0;    // jerk bound = acceleration bound per this [1/s]
-  const Eigen::Map<const Eigen::Matrix<double, kCp, 1>> first(s_points.data());
-  const double v0 =
-      std::max(0.0, (detail::fixed_derivative_map(1, knots[1] - knots[0]).topRows<kCp - 1>() * first)(0));
+  const double v0 = std::max(0.0, s_velocity_points(knots, s_points, 0)(0));  // the initial s speed
   const double a_stop = k * v0 * v0;
   if (!(a_stop < params.a_d_max)) {
     return false;
