@@ -38,6 +38,7 @@ struct ClosedLoopOptions {
   double density = 0.5;
   double speed_limit = 20.0;
   double ego_speed = 15.0;
+  double traffic_max_speed = 40.0;
   std::string tracking = "feedforward";
   bool see_behind = true;
   bool hide_behind = false;
@@ -99,6 +100,7 @@ int run_method(const ClosedLoopOptions& o, const std::string& method, const std:
   config.sim.density = o.density;
   config.sim.speed_limit = o.speed_limit;
   config.sim.ego_speed = o.ego_speed;
+  config.sim.traffic_max_speed = o.traffic_max_speed;
   config.sim.see_behind = o.see_behind && !o.hide_behind;
   config.sim.sim_hz = o.sim_hz;
   config.sim.plan_hz = o.plan_hz;
@@ -339,6 +341,9 @@ Runner register_closed_loop(CLI::App& app) {
   sub->add_option("--speed-limit", o->speed_limit, "Road speed limit, also the ego's v_max [m/s]")
       ->capture_default_str();
   sub->add_option("--ego-speed", o->ego_speed, "Initial ego speed [m/s]")->capture_default_str();
+  sub->add_option("--traffic-max-speed", o->traffic_max_speed,
+                  "Other vehicles' maximum speed, highway-env's MAX_SPEED (the paper: 15) [m/s]")
+      ->capture_default_str();
   sub->add_option("--tracking", o->tracking, "How the plan drives the ego")
       ->check(CLI::IsMember({"feedforward", "perfect"}))
       ->capture_default_str();

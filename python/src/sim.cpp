@@ -171,6 +171,7 @@ void bind_simulator(py::module_& m) {
       .ASVP_RW(SimConfig, vehicle_width)
       .ASVP_RW(SimConfig, speed_factor_min)
       .ASVP_RW(SimConfig, speed_factor_max)
+      .ASVP_RW(SimConfig, traffic_max_speed)
       .rw("idm", &SimConfig::idm, doc::sim__SimConfig__idm)
       .ASVP_RW(SimConfig, mobil)
       .ASVP_RW(SimConfig, lateral)

@@ -42,6 +42,7 @@ Json config_json(const ClosedLoopConfig& config) {
   j["density"] = s.density;
   j["speed_limit"] = s.speed_limit;
   j["ego_speed"] = s.ego_speed;
+  j["traffic_max_speed"] = s.traffic_max_speed;
   j["sim_hz"] = s.sim_hz;
   j["plan_hz"] = s.plan_hz;
   j["see_behind"] = s.see_behind;

@@ -40,6 +40,7 @@ std::optional<std::string> SimConfig::validate() const {
   if (!non_negative(speed_factor_min) || !(speed_factor_max >= speed_factor_min) ||
       !std::isfinite(speed_factor_max))
     return "speed factors must satisfy 0 <= speed_factor_min <= speed_factor_max";
+  if (!positive(traffic_max_speed)) return "traffic_max_speed must be > 0";
   if (!positive(idm.a_max) || !positive(idm.b_comfort)) return "idm a_max and b_comfort must be > 0";
   if (!non_negative(idm.s0) || !non_negative(idm.time_gap)) return "idm s0 and time_gap must be >= 0";
   if (!positive(idm.delta_min) || !(idm.delta_max >= idm.delta_min) || !std::isfinite(idm.delta_max))
@@ -472,7 +473,10 @@ double Simulator::npc_acceleration(int index) const {
   if (me.lane != me.target_lane) {
     accel = std::min(accel, idm_behind(index, neighbours(index, me.target_lane).front));
   }
-  return std::clamp(accel, -config_.idm.accel_limit, config_.idm.accel_limit);
+  accel = std::clamp(accel, -config_.idm.accel_limit, config_.idm.accel_limit);
+  // highway-env's action clip: above MAX_SPEED the vehicle is pulled back at 1/s.
+  const double excess = me.state.speed - config_.traffic_max_speed;
+  return excess > 0.0 ? std::min(accel, -excess) : accel;
 }
 
 void Simulator::step() {

@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "asvp/sim/simulator.hpp"
 
@@ -41,6 +43,35 @@ TEST(Simulator, FreeRoadReachesTargetSpeed) {
   EXPECT_EQ(sim.step_index(), 200);
   EXPECT_NEAR(sim.vehicles()[1].state.speed, 15.0, 0.05);
   EXPECT_NEAR(sim.vehicles()[1].state.y, 0.0, 1e-12);
+}
+
+// highway-env's MAX_SPEED clip: above the cap the acceleration is at most -(speed - cap) per
+// second, so on a free road at its target speed a vehicle decays geometrically to the cap:
+// v_{k+1} = v_k - dt (v_k - cap).
+TEST(Simulator, TrafficMaxSpeedPullsFasterVehiclesBack) {
+  SimConfig c;
+  c.duration = 4.0;
+  c.traffic_max_speed = 15.0;
+  Simulator sim(c, {far_ego(), make(1, 0.0, 0, 16.0, 16.0), make(2, 0.0, 2, 10.0, 13.0)});
+  Coast coast;
+  std::vector<double> fast;
+  double slow_max = 0.0;
+  run(sim, coast, [&](const Simulator& s) {
+    fast.push_back(s.vehicles()[1].state.speed);
+    slow_max = std::max(slow_max, s.vehicles()[2].state.speed);
+  });
+  ASSERT_EQ(fast.size(), 20u);
+  for (std::size_t k = 0; k < fast.size(); ++k) {
+    EXPECT_NEAR(fast[k], 15.0 + std::pow(0.8, static_cast<double>(k + 1)), 1e-9) << k;
+  }
+  EXPECT_LT(slow_max, 13.0);  // below the cap the IDM is untouched
+  // The default cap (highway-env's 40 m/s) leaves the fast vehicle at its target speed.
+  Simulator free(SimConfig{}, {far_ego(), make(1, 0.0, 0, 16.0, 16.0)});
+  free.step();
+  EXPECT_NEAR(free.vehicles()[1].state.speed, 16.0, 1e-12);
+  c.traffic_max_speed = 0.0;
+  ASSERT_TRUE(c.validate().has_value());
+  EXPECT_NE(c.validate()->find("traffic_max_speed"), std::string::npos);
 }
 
 // Final centre distance of a vehicle approaching a standing one from 100 m at 15 m/s.

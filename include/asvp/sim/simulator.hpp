@@ -97,6 +97,11 @@ struct SimConfig {
   double vehicle_width = 2.0;   ///< [m]
   double speed_factor_min = 0.7; ///< Initial speed ~ U(min, max) x speed_limit [-].
   double speed_factor_max = 0.8; ///< [-]
+  /// Other vehicles' maximum speed, highway-env's Vehicle.MAX_SPEED (default 40, its value)
+  /// [m/s] (> 0). Above it a vehicle's acceleration is capped at 1/s x (max - speed), as
+  /// highway-env clips actions; spawn speeds and IDM target speeds are not changed. The paper's
+  /// closed-loop run states 15 ("that of other agents is set to 15 m/s").
+  double traffic_max_speed = 40.0;
   IdmParams idm;                ///< Longitudinal model of the other vehicles.
   MobilParams mobil;            ///< Lane-change model of the other vehicles.
   LateralControlParams lateral; ///< Steering controller of the other vehicles (and ego limit).
