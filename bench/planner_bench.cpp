@@ -1,6 +1,7 @@
 // Google Benchmark over the seeded corpus of bench/corpus.hpp: every stage of the planning
 // cycle on its own, whole cycles per corpus group and QP backend, and the scaling sweeps in
-// the number of agents and of time layers.
+// the number of agents and of time layers; and the simulator alone (the paper's 8-minute
+// scenario without planning, issue 3's "well under 1 s").
 //
 //   build/.../bench/asvp_benchmarks [--benchmark_filter=Cycle] [--benchmark_format=json]
 //
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "asvp/qp.hpp"
+#include "asvp/sim/simulator.hpp"
 #include "asvp/trajectory_qp.hpp"
 #include "asvp/verification.hpp"
 #include "asvp/voxel_graph.hpp"
@@ -376,6 +378,39 @@ void BM_SweepLayers(benchmark::State& state) {
   sampler.report(state);
 }
 BENCHMARK(BM_SweepLayers)->DenseRange(4, 16, 2);
+
+// ------------------------------------------------------------------ the simulator alone
+
+/// Holds the ego's speed and lane: no planning, so the time is the simulator's own.
+class CoastingEgo final : public sim::EgoController {
+public:
+  sim::EgoCommand control(const sim::SimSnapshot&) override { return sim::EgoCommand{}; }
+};
+
+// One whole run of the paper's scenario (50 vehicles, 480 s at 5 Hz, or at range(0) Hz) per
+// iteration, seeds 0, 1, 2, ... in turn; the coasting ego may run into traffic, so collisions
+// do not end the run.
+void BM_SimulatePaperScenario(benchmark::State& state) {
+  sim::SimConfig config;
+  config.sim_hz = static_cast<double>(state.range(0));
+  config.collision_policy = sim::CollisionPolicy::kContinue;
+  CoastingEgo ego;
+  Sampler sampler(1 << 12);
+  std::uint64_t seed = 0;
+  long steps = 0;
+  for (auto _ : state) {
+    const auto t = Clock::now();
+    config.seed = seed++;
+    sim::Simulator simulator(config);
+    sim::run(simulator, ego);
+    benchmark::DoNotOptimize(simulator.vehicles().data());
+    sampler.add(t);
+    steps += simulator.step_index();
+  }
+  sampler.report(state);
+  state.counters["steps_per_run"] = static_cast<double>(steps) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_SimulatePaperScenario)->Arg(5)->Arg(15)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
