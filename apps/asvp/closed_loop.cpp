@@ -13,13 +13,16 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "asvp/data/methods.hpp"
+#include "asvp/data/snapshot.hpp"
 #include "asvp/eval/closed_loop.hpp"
 #include "commands.hpp"
 #include "fault_options.hpp"
@@ -53,6 +56,43 @@ struct ClosedLoopOptions {
   bool quiet = false;
   FaultOptions faults;  // as `asvp soak --faults`, seeded by each run's seed
   int track_hold = eval::ClosedLoopConfig{}.track_hold_cycles;
+  std::vector<double> snapshot_at;  // planning instants whose planner input is written [s]
+};
+
+// The planner, writing the planner input of the planning instants nearest to the requested
+// times as JSON snapshots (`asvp plan` replays them). Errors are kept, not thrown, so that a
+// full disk does not end the run; the caller reports them.
+class SnapshotWriter final : public eval::CycleController {
+public:
+  SnapshotWriter(std::unique_ptr<eval::PlannerController> planner, std::vector<double> times,
+                 std::string dir, std::uint64_t seed)
+      : planner_(std::move(planner)), times_(std::move(times)), dir_(std::move(dir)), seed_(seed) {}
+
+  sim::EgoCommand plan(const sim::SimSnapshot& snapshot, eval::CycleRecord& record,
+                       bool detail) override {
+    const sim::EgoCommand command = planner_->plan(snapshot, record, detail);
+    // The nearest planning instant (a time exactly half-way may go to either).
+    const long instant = std::lround(snapshot.time / snapshot.plan_period);
+    for (const double t : times_) {
+      if (std::lround(t / snapshot.plan_period) == instant) {
+        char name[96];
+        std::snprintf(name, sizeof name, "/snapshot_seed%llu_t%.3f.json",
+                      static_cast<unsigned long long>(seed_), snapshot.time);
+        std::ofstream file(dir_ + name, std::ios::binary);
+        file << data::snapshot_to_json(planner_->last_input(), planner_->params()) << '\n';
+        if (!file) error_ = "cannot write " + dir_ + name;
+      }
+    }
+    return command;
+  }
+  [[nodiscard]] const std::string& error() const { return error_; }
+
+private:
+  std::unique_ptr<eval::PlannerController> planner_;
+  std::vector<double> times_;
+  std::string dir_;
+  std::uint64_t seed_;
+  std::string error_;
 };
 
 // Redraws a progress bar on stderr until `stop`.
@@ -111,6 +151,16 @@ int run_method(const ClosedLoopOptions& o, const std::string& method, const std:
     return kExitBadInput;
   }
   config.track_hold_cycles = o.track_hold;
+  for (const double t : o.snapshot_at) {
+    if (!(t >= 0.0) || !std::isfinite(t)) {
+      std::fprintf(stderr, "asvp closed-loop: --snapshot-at times must be >= 0 s\n");
+      return kExitBadInput;
+    }
+  }
+  if (!o.snapshot_at.empty() && config.driver != eval::Driver::kPlanner) {
+    std::fprintf(stderr, "asvp closed-loop: --snapshot-at needs --driver planner\n");
+    return kExitBadInput;
+  }
   {
     FaultOptions faults = o.faults;
     if (const auto error = faults.parse()) {
@@ -152,7 +202,21 @@ int run_method(const ClosedLoopOptions& o, const std::string& method, const std:
   const auto start = std::chrono::steady_clock::now();
   std::vector<eval::RunOutput> runs;
   try {
-    runs = eval::run_many(config, o.seed, o.runs, o.threads, {}, out_dir, &steps);
+    eval::ControllerFactory factory;
+    std::vector<SnapshotWriter*> writers(static_cast<std::size_t>(o.runs), nullptr);
+    if (!o.snapshot_at.empty()) {
+      const PlannerParams params = *config.planner_params();
+      factory = [&, params](std::uint64_t seed) -> std::unique_ptr<eval::CycleController> {
+        auto writer = std::make_unique<SnapshotWriter>(
+            std::make_unique<eval::PlannerController>(params, config), o.snapshot_at, out_dir, seed);
+        writers[static_cast<std::size_t>(seed - o.seed)] = writer.get();
+        return writer;
+      };
+    }
+    runs = eval::run_many(config, o.seed, o.runs, o.threads, factory, out_dir, &steps);
+    for (const SnapshotWriter* w : writers) {
+      if (w != nullptr && !w->error().empty()) throw std::runtime_error(w->error());
+    }
   } catch (const std::exception& e) {
     stop = true;
     if (bar.joinable()) bar.join();
@@ -377,6 +441,10 @@ Runner register_closed_loop(CLI::App& app) {
                 "Record ego collisions and drive on (default: a collision ends the run)");
   sub->add_flag("--quiet", o->quiet, "No progress bar, no table");
   add_fault_options(sub, o->faults);
+  sub->add_option("--snapshot-at", o->snapshot_at,
+                  "Write the planner input of the planning instant nearest to each of these times [s] "
+                  "as --out/snapshot_seed<N>_t<T>.json (`asvp plan` replays the cycle)")
+      ->delimiter(',');
   sub->add_option("--track-hold", o->track_hold,
                   "Planning instants the controller keeps predicting an agent that disappeared (0 = no memory)")
       ->capture_default_str();

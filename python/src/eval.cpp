@@ -189,7 +189,11 @@ void bind_records(py::module_& m) {
       .def(py::init([](const PlannerParams& params, const ClosedLoopConfig& config) {
              return std::make_unique<PlannerController>(params, config);
            }),
-           py::arg("params"), py::arg("config"));
+           py::arg("params"), py::arg("config"))
+      .def("last_input", [](const PlannerController& c) { return c.last_input(); },
+           doc::eval__PlannerController__last_input)
+      .def("params", [](const PlannerController& c) { return c.params(); },
+           doc::eval__PlannerController__params);
   py::class_<IdmMobilController, CycleController>(m, "IdmMobilController", doc::eval__IdmMobilController)
       .def(py::init<const sim::SimConfig&>(), py::arg("sim"), doc::eval__IdmMobilController__IdmMobilController);
 

@@ -212,3 +212,19 @@ def test_reference_driver_from_the_config_and_as_a_controller():
     planned = ev.run_closed_loop(config, 2)
     assert any(c.qps > 0 for c in planned.cycles)
     assert json.loads(ev.summary_json(config, [planned]))["config"]["driver"] == "planner"
+
+
+def test_planner_controller_last_input_replays_the_last_cycle():
+    # Drive a planner controller in a short run, then plan its last input again: the same
+    # status, behaviour and command as the run's last cycle (asvp closed-loop --snapshot-at).
+    config = short_config(minutes=0.1, vehicles=30)
+    config.episode_log = False
+    controller = ev.PlannerController(config.planner_params(), config)
+    out = ev.run_closed_loop(config, 7, controller)
+    last = out.cycles[-1]
+    inp = controller.last_input()
+    assert inp.ego.cartesian.x == last.ego_x and len(inp.agents) > 0
+    result = asvp.Planner(controller.params()).plan(inp)
+    assert int(result.status) == last.status
+    assert result.behavior.label == last.behavior
+    assert result.target_lane == last.target_lane

@@ -41,6 +41,10 @@ PlannerController::PlannerController(PlannerParams params, const ClosedLoopConfi
 
 PlannerController::~PlannerController() = default;
 
+const PlanningInput& PlannerController::last_input() const { return impl_->input; }
+
+const PlannerParams& PlannerController::params() const { return impl_->params; }
+
 namespace {
 
 /// Below this ego speed the planner gets the body heading rather than the course [m/s].

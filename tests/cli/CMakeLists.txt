@@ -73,6 +73,12 @@ if(ASVP_PYTHON3)
             --work ${CMAKE_CURRENT_BINARY_DIR}/soak_check)
   set_tests_properties(cli.soak PROPERTIES TIMEOUT 120)
 
+  # `asvp closed-loop --snapshot-at`: each written planner input replays its cycle with `asvp plan`.
+  add_test(NAME cli.closed_loop.snapshot_replay
+    COMMAND ${ASVP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_snapshot_replay.py --asvp ${ASVP_CLI}
+            --work ${CMAKE_CURRENT_BINARY_DIR}/snapshot_replay)
+  set_tests_properties(cli.closed_loop.snapshot_replay PROPERTIES TIMEOUT 300)
+
   # `asvp view` on a short closed-loop episode: exit status, a self-contained page with the log's
   # voxels and candidates, the figures of --figures, exit 2 for unusable input.
   add_test(NAME cli.view

@@ -37,6 +37,7 @@
 
 #include "asvp/params.hpp"
 #include "asvp/sim/simulator.hpp"
+#include "asvp/types.hpp"
 
 namespace asvp::eval {
 
@@ -232,6 +233,11 @@ public:
   ~PlannerController() override;
   [[nodiscard]] sim::EgoCommand plan(const sim::SimSnapshot& snapshot, CycleRecord& record,
                                      bool detail) override;
+  /// The planner input of the last plan() call (empty before the first): with params() it
+  /// replays that cycle exactly (data::snapshot_to_json, `asvp closed-loop --snapshot-at`).
+  [[nodiscard]] const PlanningInput& last_input() const;
+  /// The parameters the planner runs with.
+  [[nodiscard]] const PlannerParams& params() const;
 
 private:
   struct Impl;
