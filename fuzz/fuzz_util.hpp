@@ -181,6 +181,7 @@ inline void decode_late_fields(ByteReader& r, PlannerParams& p, std::vector<Agen
   if ((more & 16U) != 0) p.lateral_speed_ratio = r.number(0.0, 2.0);
   if ((more & 32U) != 0) p.tie_break_by_progress = !p.tie_break_by_progress;
   if ((more & 64U) != 0) p.low_speed_lateral_bounds = !p.low_speed_lateral_bounds;
+  if ((more & 128U) != 0) p.reserve_fine_layers = !p.reserve_fine_layers;
 }
 
 /// Lanes offset to the left of a base polyline by k * width (k = 0..lanes-1), neighbours linked.

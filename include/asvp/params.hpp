@@ -80,6 +80,15 @@ struct PlannerParams {
   /// beats the comfort plan; only then the emergency stop, which ignores the corridor.
   /// PlanResult::braking_reserve flags such cycles. false = the paper (no such pass).
   bool braking_reserve = true;
+  /// When even the braking reserve finds no lane keeping (and the cycle would end in the
+  /// emergency stop), try its three levels once more on finer time layers: the first two
+  /// layers split in halves (0.2, 0.2, 0.25, 0.25 s instead of 0.4, 0.5 with the default
+  /// knots). Why (our addition): a layer's voxel keeps the ego behind where a vehicle ahead is
+  /// at the layer's start for the whole layer, so a vehicle closer than about speed x the
+  /// layer's duration (7.5 m at 15 m/s) admits no plan at all, however hard the braking: a
+  /// cut-in, or highway-env's spawn at density 1.5. The result then has more layers than
+  /// time_knots. false = go straight to the emergency stop (as before session 10).
+  bool reserve_fine_layers = true;
   double curvature_max = 0.16; ///< Curvature limit checked in verification [1/m].
   /// Curvature is only checked where the planned speed is at least this [m/s]: near standstill
   /// a lateral correction of centimetres has a curvature far beyond the limit, and checking it

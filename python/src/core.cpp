@@ -283,6 +283,7 @@ void bind_params(py::module_& m) {
       .ASVP_RW(PlannerParams, emergency_decel)
       .ASVP_RW(PlannerParams, emergency_jerk)
       .ASVP_RW(PlannerParams, braking_reserve)
+      .ASVP_RW(PlannerParams, reserve_fine_layers)
       .ASVP_RW(PlannerParams, curvature_max)
       .ASVP_RW(PlannerParams, curvature_check_min_speed)
       .ASVP_RW(PlannerParams, lateral_speed_ratio)

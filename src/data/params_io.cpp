@@ -77,6 +77,7 @@ const std::vector<Field>& fields() {
       {"emergency_decel", &PlannerParams::emergency_decel},
       {"emergency_jerk", &PlannerParams::emergency_jerk},
       {"braking_reserve", &PlannerParams::braking_reserve},
+      {"reserve_fine_layers", &PlannerParams::reserve_fine_layers},
       {"curvature_max", &PlannerParams::curvature_max},
       {"curvature_check_min_speed", &PlannerParams::curvature_check_min_speed},
       {"lateral_speed_ratio", &PlannerParams::lateral_speed_ratio},

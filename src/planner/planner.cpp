@@ -464,6 +464,13 @@ struct Planner::Workspace {
   // The braking-reserve levels: the params with a_s_max / j_s_max stepped up to
   // emergency_decel / emergency_jerk (empty when the reserve is no harder than a_s_max).
   std::vector<PlannerParams> reserve_levels;
+  // The reserve's finer time layers (PlannerParams::reserve_fine_layers; empty when off),
+  // with a solver and candidate storage of their own: their larger problems would otherwise
+  // evict and regrow the main pass's cached structures every time (allocations).
+  std::vector<double> fine_knots;
+  std::vector<PlannerParams> fine_levels;  // reserve_levels without tail removal
+  std::unique_ptr<QpSolver> fine_solver;
+  CandidateWorkspace fine_candidate;
   ReserveWorkspace reserve;
   std::string why;  // why the comfort pass failed or was cut short (message of the cycle)
 };
@@ -484,6 +491,21 @@ Planner::Planner(PlannerParams params) : params_(std::move(params)), workspace_(
         level.j_s_max = params_.j_s_max + share * std::max(0.0, params_.emergency_jerk - params_.j_s_max);
         workspace_->reserve_levels.push_back(std::move(level));
       }
+    }
+    if (params_.reserve_fine_layers && !workspace_->reserve_levels.empty()) {
+      // The first two layers split in halves: durations dT0/2, dT0/2, dT1/2, dT1/2, dT2, ...
+      // stay non-decreasing because the knots' are.
+      const std::vector<double>& k = workspace_->knots;
+      std::vector<double>& fine = workspace_->fine_knots;
+      for (std::size_t i = 0; i + 1 < k.size(); ++i) {
+        fine.push_back(k[i]);
+        if (i < 2) fine.push_back(0.5 * (k[i] + k[i + 1]));
+      }
+      fine.push_back(k.back());
+      // Only a plan of the whole horizon is taken from this pass, so no tail removal.
+      workspace_->fine_levels = workspace_->reserve_levels;
+      for (PlannerParams& level : workspace_->fine_levels) level.tail_removal = false;
+      workspace_->fine_solver = make_qp_solver(params_.qp_backend);
     }
   }
 }
@@ -830,6 +852,9 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
     result.timing.graph_us = micros_since(t);
 
     const int full_layers = static_cast<int>(result.voxels.layers.size());
+    // Set by the braking reserve when it planned on the finer time layers.
+    bool reserve_fine = false;
+    int reserve_full_layers = full_layers;
     bool any_sequence = false;
     for (int b = 0; b < 3; ++b) {
       Candidate& cand = result.candidates[b];
@@ -921,31 +946,50 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
       ReserveWorkspace& rw = workspace_->reserve;
       int best_layers = comfort_layers;
       rw.last_failure.clear();
-      for (const PlannerParams& level : workspace_->reserve_levels) {
-        t = Clock::now();
-        generate_voxels_into(scene, ws.knots, level, rw.level_voxels, ws.voxels);
-        build_voxel_graph_into(rw.level_voxels, scene, level, rw.level_graph, ws.graph);
-        search_sequences_into(rw.level_voxels, rw.level_graph, rw.level_sequences, rw.search);
-        result.timing.voxels_us += micros_since(t);
-        const auto& level_keep = rw.level_sequences[keep];
-        if (!level_keep || static_cast<int>(level_keep->voxels.size()) <= best_layers) continue;
-        Candidate& trial = rw.trial;
-        reset_candidate(trial, Behavior::kKeep);
-        if (!trial.sequence) trial.sequence.emplace(std::move(rw.spare_sequence));
-        *trial.sequence = *level_keep;
-        const bool ok = solve_candidate(trial, rw.level_voxels, scene, reference, level,
-                                        *workspace_->solver, result.timing, workspace_->candidate,
-                                        &params);
-        result.qps_solved += trial.qps_solved;
-        if (ok && trial.layers_used > best_layers) {
-          best_layers = trial.layers_used;
-          std::swap(rw.best, trial);
-          std::swap(rw.best_voxels, rw.level_voxels);
-          std::swap(rw.best_graph, rw.level_graph);
-          if (best_layers == full_layers) break;
-        } else if (!ok) {
-          rw.last_failure.assign(to_string(trial.failure));
-          if (!trial.reason.empty()) rw.last_failure.append(" (").append(trial.reason).append(")");
+      // The levels in turn on the given time layers (`full` of them).
+      const auto try_levels = [&](const std::vector<PlannerParams>& levels,
+                                  const std::vector<double>& knots, int full, QpSolver& solver,
+                                  CandidateWorkspace& storage) {
+        for (const PlannerParams& level : levels) {
+          t = Clock::now();
+          generate_voxels_into(scene, knots, level, rw.level_voxels, ws.voxels);
+          build_voxel_graph_into(rw.level_voxels, scene, level, rw.level_graph, ws.graph);
+          search_sequences_into(rw.level_voxels, rw.level_graph, rw.level_sequences, rw.search);
+          result.timing.voxels_us += micros_since(t);
+          const auto& level_keep = rw.level_sequences[keep];
+          if (!level_keep || static_cast<int>(level_keep->voxels.size()) <= best_layers) continue;
+          Candidate& trial = rw.trial;
+          reset_candidate(trial, Behavior::kKeep);
+          if (!trial.sequence) trial.sequence.emplace(std::move(rw.spare_sequence));
+          *trial.sequence = *level_keep;
+          const bool ok = solve_candidate(trial, rw.level_voxels, scene, reference, level, solver,
+                                          result.timing, storage, &params);
+          result.qps_solved += trial.qps_solved;
+          if (ok && trial.layers_used > best_layers) {
+            best_layers = trial.layers_used;
+            std::swap(rw.best, trial);
+            std::swap(rw.best_voxels, rw.level_voxels);
+            std::swap(rw.best_graph, rw.level_graph);
+            if (best_layers == full) break;
+          } else if (!ok) {
+            rw.last_failure.assign(to_string(trial.failure));
+            if (!trial.reason.empty()) rw.last_failure.append(" (").append(trial.reason).append(")");
+          }
+        }
+      };
+      try_levels(ws.reserve_levels, ws.knots, full_layers, *ws.solver, ws.candidate);
+      // Nothing planned at all, the emergency stop next: once more on the finer time layers
+      // (PlannerParams::reserve_fine_layers), whose layer count is their own. Only a plan of
+      // the whole horizon replaces the emergency stop: a shorter one (down to 0.4 s) can pass
+      // verification while every motion after its end runs into the car.
+      if (best_layers == 0 && chosen < 0 && !ws.fine_knots.empty()) {
+        const int fine_layers = static_cast<int>(ws.fine_knots.size()) - 1;
+        try_levels(ws.fine_levels, ws.fine_knots, fine_layers, *ws.fine_solver, ws.fine_candidate);
+        if (best_layers == fine_layers) {
+          reserve_fine = true;
+          reserve_full_layers = fine_layers;
+        } else {
+          best_layers = 0;
         }
       }
       if (best_layers > comfort_layers) {
@@ -989,10 +1033,11 @@ void Planner::plan(const PlanningInput& input, PlanResult& out) {
       result.message.append(" with ");
       append_int(result.message, cand.layers_used);
       result.message.append(" of ");
-      append_int(result.message, full_layers);
+      append_int(result.message, reserve_full_layers);
       result.message.append(" layers");
       if (result.braking_reserve) {
-        result.message.append(" with the braking reserve (");
+        result.message.append(reserve_fine ? " with the braking reserve on finer time layers ("
+                                           : " with the braking reserve (");
         result.message.append(why);
         result.message.append(")");
       }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "asvp/planner.hpp"
 #include "asvp/verification.hpp"
@@ -108,6 +109,46 @@ TEST(BrakingReserve, TooCloseEvenForTheReserveFallsBackToTheEmergencyStop) {
   ASSERT_TRUE(r.has_trajectory());
   EXPECT_TRUE(r.fallback);
   EXPECT_FALSE(r.braking_reserve);
+}
+
+TEST(BrakingReserve, FinerTimeLayersPlanBehindACloseCutIn) {
+  // A car 11 m ahead (centre to centre: 6.1 m between the bumpers) at the ego's 15 m/s, as
+  // after a cut-in. Layer 1 (0.4-0.9 s) keeps the ego behind where the car is at 0.4 s; by
+  // 0.9 s the ego covers 13.5 m at constant speed and still about 11 m braking at 6 m/s^2 after
+  // a 10 m/s^3 ramp, more than the 6.1 + 6 m it has: no plan on the planner's layers, at any
+  // braking level. With layers of 0.2 s the box needs only 3 m.
+  PlanningInput in = straight_input(1, 0, 15.0);
+  add_agent(in, 3, 0, 11.0, 15.0);
+  PlannerParams off;
+  off.reserve_fine_layers = false;
+  const PlanResult before = Planner(off).plan(in);
+  EXPECT_TRUE(before.fallback) << before.message;
+
+  const PlannerParams params;
+  ASSERT_TRUE(params.reserve_fine_layers);
+  const PlanResult r = Planner(params).plan(in);
+  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+  EXPECT_FALSE(r.fallback);
+  EXPECT_TRUE(r.braking_reserve);
+  EXPECT_NE(r.message.find("on finer time layers"), std::string::npos) << r.message;
+  // The first two of the 7 layers split in halves, and the whole horizon planned.
+  const std::size_t fine_layers = params.effective_knots().size() - 1 + 2;
+  EXPECT_EQ(r.voxels.layers.size(), fine_layers);
+  EXPECT_EQ(r.candidates[static_cast<int>(Behavior::kKeep)].layers_used, static_cast<int>(fine_layers));
+  EXPECT_NEAR(r.trajectory.duration(), params.effective_knots().back(), 1e-9);
+  EXPECT_NEAR(r.voxels.layers[1].lt, 0.2, 1e-12);
+  EXPECT_NEAR(r.voxels.layers[3].ut, 0.9, 1e-12);
+  // It stays behind the car (front bumper behind its rear at every instant), brakes harder
+  // than the comfort limit but within the emergency one, and never accelerates beyond a_s_max.
+  const Extremes e = extremes(r.trajectory);
+  EXPECT_LT(e.min_accel, -params.a_s_max);
+  EXPECT_GE(e.min_accel, -params.emergency_decel - 1e-6);
+  EXPECT_LE(e.max_accel, params.a_s_max + 1e-6);
+  const double s0 = r.trajectory.frenet_at(0.0).s;  // the ego at x = 0, the car at x = 11
+  for (double t = 0.0; t <= r.trajectory.duration() + 1e-9; t += 0.01) {
+    const FrenetState f = r.trajectory.frenet_at(std::min(t, r.trajectory.duration()));
+    EXPECT_LE(f.s - s0 + 0.5 * params.ego_length, 11.0 + 15.0 * t - 2.5) << "t = " << t;
+  }
 }
 
 TEST(BrakingReserve, PlansAreReproducibleBitForBit) {

@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -234,13 +236,17 @@ ReferenceCandidate reference_candidate(const VoxelSequence& seq, const VoxelSet&
 
 TEST(FastPath, PlanningCyclesAreBitIdenticalToTheReferenceCycle) {
   const auto inputs = corpus();
-  int compared = 0, successes = 0, reserve_cycles = 0;
+  int compared = 0, successes = 0, reserve_cycles = 0, fine_cycles = 0;
   for (const auto& [name, params] : variants()) {
     Planner planner(params);
     // The reference solves every QP from scratch (no structure reuse, see qp/active_set.hpp);
     // the planner's solver reuses factorisations and equality phases across QPs and cycles.
     std::unique_ptr<QpSolver> solver = make_qp_solver(params.qp_backend);
     if (auto* active_set = dynamic_cast<detail::ActiveSetSolver*>(solver.get())) {
+      active_set->reuse_structure = false;
+    }
+    std::unique_ptr<QpSolver> fine_solver = make_qp_solver(params.qp_backend);
+    if (auto* active_set = dynamic_cast<detail::ActiveSetSolver*>(fine_solver.get())) {
       active_set->reuse_structure = false;
     }
     const std::vector<double> knots = params.effective_knots();
@@ -272,6 +278,34 @@ TEST(FastPath, PlanningCyclesAreBitIdenticalToTheReferenceCycle) {
             best = std::move(c);
           }
         }
+        // Nothing at all on the planner's layers (the emergency stop next): the same levels on
+        // the first two layers split in halves, without tail removal, whole horizon only.
+        const bool fine = best_layers < 0 && params.reserve_fine_layers;
+        if (fine) {
+          std::vector<double> fine_knots;
+          for (std::size_t j = 0; j + 1 < knots.size(); ++j) {
+            fine_knots.push_back(knots[j]);
+            if (j < 2) fine_knots.push_back(0.5 * (knots[j] + knots[j + 1]));
+          }
+          fine_knots.push_back(knots.back());
+          const int fine_full = static_cast<int>(fine_knots.size()) - 1;
+          for (int k = 1; k <= 3; ++k) {
+            PlannerParams level = params;
+            level.a_s_max = params.a_s_max + k / 3.0 * (params.emergency_decel - params.a_s_max);
+            level.j_s_max = params.j_s_max + k / 3.0 * std::max(0.0, params.emergency_jerk - params.j_s_max);
+            level.tail_removal = false;
+            const VoxelSet lv = generate_voxels(built.scene, fine_knots, level);
+            const auto ls = search_sequences(lv, build_voxel_graph(lv, built.scene, level));
+            if (!ls[0]) continue;
+            ReferenceCandidate c = reference_candidate(*ls[0], lv, built, level, *fine_solver, &params);
+            if (c.failure == CandidateFailure::kNone && c.layers_used == fine_full) {
+              best = std::move(c);
+              break;
+            }
+          }
+          ++fine_cycles;
+        }
+        EXPECT_EQ(fast.message.find("finer time layers") != std::string::npos, fine) << where;
         const Candidate& got = fast.candidates[0];
         ASSERT_EQ(got.failure, CandidateFailure::kNone) << where;
         ASSERT_EQ(best.failure, CandidateFailure::kNone) << where;
@@ -301,6 +335,9 @@ TEST(FastPath, PlanningCyclesAreBitIdenticalToTheReferenceCycle) {
   EXPECT_GT(compared, at_least(1500));
   EXPECT_GT(successes, at_least(800));
   EXPECT_GT(reserve_cycles, at_least(5));  // the reserve pass is compared too
+  EXPECT_GT(fine_cycles, 0);                // and its finer time layers
+  std::printf("compared %d candidates, %d reserve cycles, %d of them on finer time layers\n", compared,
+              reserve_cycles, fine_cycles);
 }
 
 // ------------------------------------------------------------------ stage by stage

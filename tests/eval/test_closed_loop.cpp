@@ -366,6 +366,33 @@ TEST(ClosedLoopPlanner, CreepingAskewEgoDoesNotZigZag) {
   EXPECT_GT(without.metrics.j_lat.rms, 2.0 * with.metrics.j_lat.rms);
 }
 
+TEST(ClosedLoopPlanner, CloseSpawnIsPlannedOnFinerLayersNotLeftToTheEmergencyStop) {
+  // Density 1.5 spawns the first vehicle 9.8-12 m (centre to centre) ahead of the ego, at
+  // 14-16 m/s; in these seeds in the ego's lane (docs/results.md, session 10). Closer than a
+  // layer of the planner's time layers admits, so without the reserve's finer layers the
+  // first cycles are emergency stops.
+  ClosedLoopConfig config = short_config(0.1);
+  config.sim.density = 1.5;
+  config.episode_log = false;
+  PlannerParams params = *config.planner_params();
+  ASSERT_TRUE(params.reserve_fine_layers);
+  PlannerParams off = params;
+  off.reserve_fine_layers = false;
+  for (const std::uint64_t seed : {3U, 13U, 14U}) {
+    PlannerController fine(params, config);
+    const RunOutput with = run_closed_loop(config, seed, fine);
+    EXPECT_TRUE(with.metrics.collisions.empty()) << seed;
+    EXPECT_EQ(with.metrics.fallbacks, 0) << seed;
+    EXPECT_GT(with.metrics.braking_reserve_cycles, 0) << seed;
+    EXPECT_NE(with.cycles.front().message.find("finer time layers"), std::string::npos)
+        << seed << ": " << with.cycles.front().message;
+    PlannerController coarse(off, config);
+    const RunOutput without = run_closed_loop(config, seed, coarse);
+    EXPECT_GT(without.metrics.fallbacks, 0) << seed;
+    EXPECT_TRUE(without.cycles.front().fallback) << seed;
+  }
+}
+
 TEST(ClosedLoopPlanner, SeededRunIsBitIdentical) {
   const ClosedLoopConfig config = short_config(0.5);
   const PlannerParams params = *config.planner_params();
