@@ -60,13 +60,14 @@ struct ClosedLoopOptions {
 };
 
 // The planner, writing the planner input of the planning instants nearest to the requested
-// times as JSON snapshots (`asvp plan` replays them). Errors are kept, not thrown, so that a
-// full disk does not end the run; the caller reports them.
+// times as JSON snapshots (`asvp plan` replays them). A write error is kept in the caller's
+// slot, not thrown, so that a full disk does not end the run; the caller reports it after.
 class SnapshotWriter final : public eval::CycleController {
 public:
   SnapshotWriter(std::unique_ptr<eval::PlannerController> planner, std::vector<double> times,
-                 std::string dir, std::uint64_t seed)
-      : planner_(std::move(planner)), times_(std::move(times)), dir_(std::move(dir)), seed_(seed) {}
+                 std::string dir, std::uint64_t seed, std::string* error)
+      : planner_(std::move(planner)), times_(std::move(times)), dir_(std::move(dir)), seed_(seed),
+        error_(error) {}
 
   sim::EgoCommand plan(const sim::SimSnapshot& snapshot, eval::CycleRecord& record,
                        bool detail) override {
@@ -80,19 +81,17 @@ public:
                       static_cast<unsigned long long>(seed_), snapshot.time);
         std::ofstream file(dir_ + name, std::ios::binary);
         file << data::snapshot_to_json(planner_->last_input(), planner_->params()) << '\n';
-        if (!file) error_ = "cannot write " + dir_ + name;
+        if (!file) *error_ = "cannot write " + dir_ + name;
       }
     }
     return command;
   }
-  [[nodiscard]] const std::string& error() const { return error_; }
-
 private:
   std::unique_ptr<eval::PlannerController> planner_;
   std::vector<double> times_;
   std::string dir_;
   std::uint64_t seed_;
-  std::string error_;
+  std::string* error_;  // the caller's slot for this run, empty while all is well
 };
 
 // Redraws a progress bar on stderr until `stop`.
@@ -203,19 +202,19 @@ int run_method(const ClosedLoopOptions& o, const std::string& method, const std:
   std::vector<eval::RunOutput> runs;
   try {
     eval::ControllerFactory factory;
-    std::vector<SnapshotWriter*> writers(static_cast<std::size_t>(o.runs), nullptr);
+    // One slot per run, outliving the writers (run_many destroys each run's controller).
+    std::vector<std::string> snapshot_errors(static_cast<std::size_t>(o.runs));
     if (!o.snapshot_at.empty()) {
       const PlannerParams params = *config.planner_params();
       factory = [&, params](std::uint64_t seed) -> std::unique_ptr<eval::CycleController> {
-        auto writer = std::make_unique<SnapshotWriter>(
-            std::make_unique<eval::PlannerController>(params, config), o.snapshot_at, out_dir, seed);
-        writers[static_cast<std::size_t>(seed - o.seed)] = writer.get();
-        return writer;
+        return std::make_unique<SnapshotWriter>(
+            std::make_unique<eval::PlannerController>(params, config), o.snapshot_at, out_dir, seed,
+            &snapshot_errors[static_cast<std::size_t>(seed - o.seed)]);
       };
     }
     runs = eval::run_many(config, o.seed, o.runs, o.threads, factory, out_dir, &steps);
-    for (const SnapshotWriter* w : writers) {
-      if (w != nullptr && !w->error().empty()) throw std::runtime_error(w->error());
+    for (const std::string& error : snapshot_errors) {
+      if (!error.empty()) throw std::runtime_error(error);
     }
   } catch (const std::exception& e) {
     stop = true;
