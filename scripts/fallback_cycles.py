@@ -22,6 +22,7 @@ Usage: scripts/fallback_cycles.py EPISODE.jsonl [...]
 import argparse
 import collections
 import json
+import math
 import re
 
 
@@ -68,7 +69,6 @@ def classify(cycle, ego, gap):
     if keep is None:
         return "other"
     if keep["failure"] == "qp_failed" and "s QP" in keep["reason"] and gap is not None:
-        import math
         v_lon = ego[4] * math.cos(ego[3])
         if gap < 0.5 * v_lon:
             return "close leader"
@@ -88,7 +88,6 @@ def main():
         seed = header.get("seed")
         last_t = None
         for cycle in fallbacks:
-            import math
             ego, gap, rel = describe(header, poses, cycle)
             kind = classify(cycle, ego, gap)
             kinds[kind] += 1

@@ -86,6 +86,7 @@ public:
     }
     return command;
   }
+
 private:
   std::unique_ptr<eval::PlannerController> planner_;
   std::vector<double> times_;
